@@ -53,7 +53,12 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], help="extra section.key=value overrides")
     ap.add_argument("--out", default=str(ROOT / "docs" / "validation"), help="where the .md and .png go")
     ap.add_argument("--h5", default=None, help="keep the run's HDF5 file here")
+    ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
     args = ap.parse_args(argv)
+    if args.threads:
+        import numba
+
+        numba.set_num_threads(args.threads)
     sets = [f"run.t_end={args.t_end}", "output.frames=false", "output.probe_dt=0.01"] + args.set
     if args.dx:
         sets.append(f"fluid.dx={args.dx}")
@@ -72,7 +77,6 @@ def main(argv=None):
 
     with h5py.File(h5) as hf:
         steps, xs = int(hf["run/step"][-1]), {n: float(hf[f"probes/{n}"].attrs["x"]) for n in gauges}
-        n_part = None
     t0, t1 = args.window, args.t_end
     rows = []
     for name, (t, eta) in gauges.items():
@@ -103,10 +107,15 @@ def main(argv=None):
     png = out / "standing_wave.png"
     fig.savefig(png, dpi=110, bbox_inches="tight")
 
-    scheme = f["scheme"] + (f" (beta_min {f['beta_min']:g})" if f["scheme"] == "riemann" else "")
+    scheme = (f"{f['scheme']}" + (f" (beta_min {f['beta_min']:g})" if f["scheme"] == "riemann" else "")
+              + f", correction {f['correction']}, {f['kernel']} kernel, h = {f['h_factor']:g} dx")
+    import numba
+
+    threads = numba.get_num_threads()
     lines = ["# Standing wave in the paper's flume (§5, Fig. 5)", "",
              f"`benchmarks/standing_wave.py{(' ' + ' '.join(argv or sys.argv[1:])) if (argv or sys.argv[1:]) else ''}`, "
-             f"{datetime.date.today()}, {os.cpu_count()} cores. Case `cases/standing_wave.toml`: flume 9.0 m, piston "
+             f"{datetime.date.today()}, {threads} numba thread(s) on a {os.cpu_count()}-core machine shared with other "
+             "jobs. Case `cases/standing_wave.toml`: flume 9.0 m, piston "
              f"at x = {wm['x0']} m with active absorption ({wm['gain']} gain), vertical wall at x = {x_wall:g} m, "
              f"d = {wm['depth']} m, H = {wm['H']} m, T = {wm['T']} s (linear theory: L = {wave.L:.4f} m, "
              f"stroke S = {wave.stroke:.4f} m), **dx = {dx:g} m** (H/dx = {wm['H'] / dx:.0f}), scheme {scheme}. "

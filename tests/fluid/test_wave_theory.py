@@ -264,3 +264,19 @@ def test_wavemaker_water_must_match_swl_and_depth(tmp_path):
     path = write(tmp_path, FLUME + WAVEMAKER + "order = 3\n")
     with pytest.raises(SceneError, match="order"):
         Simulation(load_scene(path), str(path))
+
+
+@pytest.mark.parametrize("case", ["cases/standing_wave.toml", "cases/progressive_wave.toml"])
+def test_flume_cases_assemble_and_step(case):
+    """The flume cases at dx = 0.05 m: the paddle, its gauge and the gauges work, 50 steps."""
+    from coupling.runner import Simulation
+
+    scene = load_scene(case, ["fluid.dx=0.05"])
+    sim = Simulation(scene, case)
+    (piston,) = sim.fluid.moving
+    assert piston.wave.L == pytest.approx(2.8265, abs=5e-4) and piston.x0 == 0.5
+    assert len(sim.fluid.damping) == (1 if "progressive" in case else 0)
+    for _ in range(50):
+        sim.step()
+    assert all(abs(v) < 0.05 for v in sim.sample())            # still water at the gauges
+    assert abs(piston.x - 0.5) < 1e-3                            # the ramp has barely begun
