@@ -20,7 +20,7 @@ def test_breakwater_runs_coarse(tmp_path):
     with h5py.File(out) as f:
         assert f.attrs["status"] == "complete"
         for n in [f"p{k}" for k in range(1, 11)] + ["eta6.0", "eta7.5", "eta8.3"]:
-            t, v = f["probes"][n]["t"][:], f["probes"][n]["value"][:]
+            t = f["probes"][n]["t"][:]
             assert len(t) > 1000 and t[-1] >= 2.4 - 1e-9
         still = f["probes/p1/t"][:] > 1.0           # the waves reach the toe after about 5 s
         p1 = f["probes/p1"]

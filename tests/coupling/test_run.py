@@ -1,5 +1,5 @@
-"""`sphdem run`: the HDF5 contract (docs/output.md), exit 3 with a diagnosis on an unstable
-run, and a fluid-only scene that never imports pybullet."""
+"""`sphdem run`: the HDF5 contract (docs/output.md) and a fluid-only scene that never imports
+pybullet (exit 3 on an unstable run: tests/test_stability.py)."""
 import subprocess
 import sys
 
@@ -8,8 +8,6 @@ import numpy as np
 
 from coupling.cli import main
 from coupling.scene import load_scene, validate
-
-from ..conftest import write_tank
 
 
 def test_output_follows_the_contract(tmp_path, tiny_tank):
@@ -37,19 +35,6 @@ def test_output_follows_the_contract(tmp_path, tiny_tank):
         steps = f["run/step"][:]
         assert np.all(np.diff(steps) == 1) and np.allclose(np.cumsum(f["run/dt"][:]), f["run/t"][:])
     assert out.with_suffix(".xdmf").read_text().count("<Grid Name=\"frame") == len(frames)
-
-
-def test_unstable_run_exits_3_with_diagnosis_and_readable_file(tmp_path, capsys, tiny_tank):
-    out = tmp_path / "unstable.h5"
-    code = main(["run", str(tiny_tank), "-o", str(out), "-q", "--set", "run.cfl=8", "--set", "run.t_end=1"])
-    assert code == 3
-    err = capsys.readouterr().err
-    assert "step" in err and "t =" in err and "particle" in err and "x=" in err
-    with h5py.File(out) as f:
-        assert f.attrs["status"].startswith("unstable")
-        assert "000000" in f["frames"]
-        for name in f["frames"]:
-            assert np.isfinite(f["frames"][name]["x"][:]).all()
 
 
 def test_fluid_only_scene_runs_without_pybullet(tmp_path, tiny_tank):

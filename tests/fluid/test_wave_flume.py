@@ -1,82 +1,24 @@
 """The numerical wave flume at coarse resolution on short flumes (issue 5): progressive wave
 height and period one wavelength from the paddle, active absorption against a reflecting
 wall (steady with it, growing without), the standing wave's antinode and node, and a paddle
-that never lets water through or behind it.
+that never lets water through or behind it (at the largest stroke: tests/test_stability.py).
 
 The test wave keeps the paper's kd = 1.11 (targets.md §1) in d = 0.2 m: T = 0.949 s,
 L = 1.131 m, H = 0.04 m (H/d = 0.2, a little steeper than the paper's 0.16), at
-dx = 0.016 m (d/dx = 12.5, H/dx = 2.5), with the flume cases' fluid settings (FLUME_FLUID).
+dx = 0.016 m (d/dx = 12.5, H/dx = 2.5), with the flume cases' fluid settings (coupling/flume.py: FLUME_FLUID).
 Every run checks, after every step, that no fluid particle reaches the paddle's first row
 of particles (dx/2 behind its face).
 """
-import math
-import textwrap
 
 import numpy as np
 import pytest
 
+from coupling.flume import D, H, T, flume, return_time, standing_flume
 from coupling.runner import Simulation
 from coupling.scene import load_scene
 from coupling.waves import analyse, heights_in_windows
 from fluid.particles import FLUID
 from fluid.wavemaker import LinearWave
-
-SCENE = """
-[run]
-t_end = {t_end}
-
-[fluid]
-dx = {dx}
-depth = {d}
-{fluid}
-
-[[fluid.block]]
-x0 = 0.0
-x1 = {length}
-z0 = {bed}
-z1 = 0.0
-
-[[wall]]
-kind = "tank"
-x0 = -0.4
-x1 = {length}
-z0 = {bed}
-z1 = {top}
-
-[wavemaker]
-H = {H}
-T = {T}
-depth = {d}
-x0 = 0.0
-absorption = {absorption}
-{wavemaker_extra}
-{sponge}
-{gauges}
-"""
-
-
-# The flume cases' fluid settings (cases/*_wave.toml, docs/wavemaker.md): the low-dissipation
-# Riemann solver without CSPM, Wendland kernel, h = 2 dx.
-FLUME_FLUID = {"beta_min": 0.0, "correction": '"none"', "kernel": '"wendland"', "h_factor": 2.0}
-
-
-def flume(tmp_path, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=True, fluid=None,
-          sponge=1.0, strength=10.0, wavemaker_extra="", name="flume"):
-    """Write a flume scene: paddle face at x = 0, water 0..length, depth d, still water at z = 0,
-    gauges {name: x}; ``end`` "wall" (reflecting) or "sponge" (a damping zone over the last
-    ``sponge`` wavelengths, in front of the wall, σ_max = ``strength``)."""
-    L = LinearWave(H, T, d).L
-    zone = (f"[[sponge]]\nx0 = {length - sponge * L}\nx1 = {length}\nstrength = {strength}\n"
-            if end == "sponge" else "")
-    probes = "\n".join(f'[[probe]]\nname = "{g}"\nkind = "elevation"\nx = {x}\n' for g, x in gauges.items())
-    settings = "\n".join(f"{k} = {v}" for k, v in {**FLUME_FLUID, **(fluid or {})}.items())
-    text = SCENE.format(t_end=t_end, dx=dx, d=d, fluid=settings, length=length, bed=-d, top=0.6 * d, H=H, T=T,
-                        absorption=str(absorption).lower(), wavemaker_extra=wavemaker_extra, sponge=zone,
-                        gauges=probes)
-    path = tmp_path / f"{name}.toml"
-    path.write_text(textwrap.dedent(text))
-    return path
-
 
 def run_flume(path, every=10):
     """Run a flume scene; return ({gauge: (t, η)}, the paddle, the smallest distance of a
@@ -103,7 +45,7 @@ def run_flume(path, every=10):
     return {k: (t, np.array(v)) for k, v in series.items()}, paddle, gap, excursion, f.dx
 
 
-D, H, T, DX = 0.2, 0.04, 0.949, 0.016
+DX = 0.016
 WAVE = LinearWave(H, T, D)
 L = WAVE.L
 
@@ -154,13 +96,10 @@ def test_progressive_wave_height_and_period_one_wavelength_from_the_paddle(progr
 def wall_flume(folder, absorption, periods):
     """One wavelength of flume closed by a vertical wall (a resonant length: with a plain
     paddle the re-reflected wave adds in phase); gauges at the antinode L/2 and the node 3L/4."""
-    path = flume(folder, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T,
-                 gauges={"antinode": 0.5 * L, "node": 0.75 * L}, end="wall", absorption=absorption)
-    return run_flume(path)
+    return run_flume(standing_flume(folder, dx=DX, t_end=periods * T, absorption=absorption))
 
 
-# the wave reflected at the wall is back at the paddle after the ramp and a round trip at c_g
-RETURN = 2 * T + 2 * L / WAVE.cg
+RETURN = return_time(WAVE, L)
 
 
 @pytest.fixture(scope="module")
@@ -200,21 +139,6 @@ def test_standing_wave_envelope_at_antinode_and_node(absorbing):
     node = analyse(*series["node"], t_end - 6 * T, t_end)
     assert anti.range == pytest.approx(2 * H, rel=0.15), anti.range / H
     assert node.range < 0.35 * H, node.range / H
-
-
-def test_paddle_at_the_largest_stroke_keeps_water_in_front(tmp_path):
-    """The breakwater wave of targets.md §2 (H/d = 0.35, kd = 1.30, stroke S = 0.28 d, the
-    largest of the cases) in d = 0.2 m, plain paddle against a wall: over 6 periods no fluid
-    particle reaches the paddle's first row, checked after every step, and the paddle makes
-    its full stroke."""
-    d, Hs, Ts = 0.2, 0.07, 1.2 * math.sqrt(0.5)
-    wave = LinearWave(Hs, Ts, d)
-    path = flume(tmp_path, d=d, H=Hs, T=Ts, dx=0.02, length=wave.L, t_end=6 * Ts, gauges={},
-                 end="wall", absorption=False)
-    _, paddle, gap, excursion, dx = run_flume(path)
-    assert wave.stroke / d == pytest.approx(0.28, abs=0.01)
-    assert excursion == pytest.approx(0.5 * wave.stroke, rel=0.01)
-    check_paddle(gap, dx)
 
 
 @pytest.mark.slow

@@ -1,0 +1,318 @@
+"""Hard cases that must stay numerically stable (issue 7), each a scene in cases/ (the still
+tank is cases/hydrostatic_tank.toml, the others cases/stability/) run here coarse; the
+long versions run under `-m slow`. Every test asserts invariants of the physics (speeds,
+volumes, spacing, momentum, energy), not only that no exception was raised. The values
+measured are in docs/stability.md.
+"""
+import math
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from coupling.cli import main
+from coupling.runner import Simulation
+from coupling.scene import load_scene
+from fluid.packing import spacing
+from fluid.particles import BODY, FLUID, WALL
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+G = 9.81
+
+
+def case(name, *sets):
+    path = CASES / name
+    return Simulation(load_scene(path, list(sets)), str(path))
+
+
+def run(sim, each_step=None):
+    """Step ``sim`` to run.t_end, calling ``each_step(sim)`` after every step."""
+    t_end = sim.scene["run"]["t_end"]
+    while sim.t < t_end:
+        sim.step()
+        if each_step is not None:
+            each_step(sim)
+    return sim
+
+
+def fluid_of(sim):
+    P = sim.fluid.particles
+    return P, P.kind == FLUID
+
+
+@pytest.fixture(scope="module", autouse=True)
+def one_thread():
+    """Scenes of a few hundred to a few thousand particles: one numba thread is faster."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    yield
+    numba.set_num_threads(before)
+
+
+@pytest.mark.parametrize("t_end", [4.0, pytest.param(60.0, marks=pytest.mark.slow)])
+def test_still_tank_stays_still(t_end, record_property):
+    """cases/stability/still_tank.toml (0.5 m deep, dx = 0.02 m): the largest speed stays
+    below 1 % of √(gH) after the first 0.5 s (below 2 % in them: the start from a square
+    lattice sets the surface corners moving, 1.2 % measured); the free surface does not drift (by less than 0.1 dx from
+    its level at t = 0.5 s); the particles neither clump nor open voids: in the interior
+    (more than 4 dx from walls and surface) the nearest-neighbour spacing keeps its 1st
+    percentile above 0.95 dx, its median within 2 % of dx and its 99th percentile below
+    1.05 dx at every check (each 0.5 s); in the surface layer (the top 4 dx), where the
+    kernel is cut by the surface, the smallest spacing stays above 0.4 dx (it settles at
+    0.47 dx: the top row sinks towards the next, docs/stability.md)."""
+    sim = case("stability/still_tank.toml", f"run.t_end={t_end}")
+    depth, dx = 0.5, sim.fluid.dx
+    margin = 4 * dx
+    seen = {"start_speed": 0.0, "speed": 0.0, "inner_q01": np.inf, "inner_median": 1.0, "inner_q99": 0.0, "surface_min": np.inf,
+            "isolated": 0}
+    level, due = [], [0.5]
+
+    def watch(sim):
+        P, fl = fluid_of(sim)
+        key = "speed" if sim.t > 0.5 else "start_speed"
+        seen[key] = max(seen[key], float(np.sqrt(P.u[fl] ** 2 + P.w[fl] ** 2).max()) / math.sqrt(G * depth))
+        if sim.t >= due[0]:
+            due[0] += 0.5
+            level.append((sim.t, sim.probes[1].sample(sim.fluid)))
+            inner = (P.x > margin) & (P.x < 1.0 - margin) & (P.z > margin) & (P.z < depth - margin)
+            s, top = spacing(sim.fluid, inner), spacing(sim.fluid, P.z >= depth - margin)
+            seen["inner_q01"] = min(seen["inner_q01"], s["q01"])
+            seen["inner_q99"] = max(seen["inner_q99"], s["q99"])
+            if abs(s["median"] - 1) > abs(seen["inner_median"] - 1):
+                seen["inner_median"] = s["median"]
+            seen["surface_min"] = min(seen["surface_min"], top["min"])
+            seen["isolated"] = max(seen["isolated"], s["isolated"] + top["isolated"])
+
+    run(sim, watch)
+    t, eta = np.array(level).T
+    settled = eta
+    seen["drift"] = float(np.abs(settled - settled[0]).max() / dx)
+    for key, value in seen.items():
+        record_property(key, value)
+    assert seen["speed"] < 0.01 and seen["start_speed"] < 0.02, seen
+    assert seen["drift"] < 0.1, seen
+    assert seen["inner_q01"] > 0.95 and abs(seen["inner_median"] - 1) < 0.02 and seen["inner_q99"] < 1.05, seen
+    assert seen["surface_min"] > 0.4 and seen["isolated"] == 0, seen
+
+
+@pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
+def test_violent_dam_break_on_a_wall_stays_in_the_tank(dx, record_property):
+    """cases/stability/dam_break_wall.toml for 2 s (impact, run-up, plunge back): after every
+    step every fluid particle is finite and none has gone through a wall: no centre is past
+    a wall's inner face by dx/2 (where the first row of wall particles sits; 0.08 dx measured
+    at dx = 0.02 m); the density stays within 0.90-1.15 ρ0 (a weakly compressible fluid
+    keeps 1 % in steady flow, c0 being ten times the largest speed; the impact and the
+    plunging jet's cavity drive more: 0.92-1.11 ρ0 measured at dx = 0.02 m); the pressure on the right wall
+    peaks above the column's hydrostatic ρ g H (an impact happened) and stays finite."""
+    sim = case("stability/dam_break_wall.toml", f"fluid.dx={dx}")
+    seen = {"rho_lo": np.inf, "rho_hi": 0.0, "past_face": 0.0, "p_wall": []}
+
+    def watch(sim):
+        P, fl = fluid_of(sim)
+        x, z, rho = P.x[fl], P.z[fl], P.rho[fl]
+        assert np.isfinite(x).all() and np.isfinite(z).all() and np.isfinite(rho).all()
+        seen["past_face"] = max(seen["past_face"], -x.min(), x.max() - 1.61, -z.min())
+        seen["rho_lo"], seen["rho_hi"] = min(seen["rho_lo"], rho.min()), max(seen["rho_hi"], rho.max())
+        seen["p_wall"].append(sim.sample()[0])
+
+    run(sim, watch)
+    peak = max(seen["p_wall"])
+    for key in ("rho_lo", "rho_hi", "past_face"):
+        record_property(key, seen[key])
+    record_property("p_wall_peak", peak)
+    assert seen["past_face"] < 0.5 * sim.fluid.dx, seen["past_face"] / sim.fluid.dx
+    assert 0.90 < seen["rho_lo"] / 1000.0 and seen["rho_hi"] / 1000.0 < 1.15, (seen["rho_lo"], seen["rho_hi"])
+    assert math.isfinite(peak) and peak > 1000.0 * G * 0.3, peak
+
+
+@pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
+def test_plunging_breaker_overtops_the_crown_wall_stably(dx, record_property):
+    """cases/stability/overtopping.toml for 6 s (seven waves): stable; the water's volume
+    Σ m/ρ stays within 1 % of the start's (mass itself is exact: particles keep their
+    mass); water went over the crown wall and lies in the basin behind it. The packing is
+    recorded, with a loose guard on it (median nearest-neighbour spacing above 0.8 dx at
+    the end): under breaking waves the particles crowd (0.85 dx measured at dx = 0.02 m),
+    a defect docs/stability.md describes."""
+    sim = case("stability/overtopping.toml", f"fluid.dx={dx}")
+    P, fl = fluid_of(sim)
+    volume0 = float((P.m[fl] / P.rho[fl]).sum())
+    worst = {"volume": 0.0}
+
+    def watch(sim):
+        if sim.steps % 50 == 0:
+            P, fl = fluid_of(sim)
+            worst["volume"] = max(worst["volume"], abs((P.m[fl] / P.rho[fl]).sum() / volume0 - 1.0))
+
+    run(sim, watch)
+    P, fl = fluid_of(sim)
+    s = spacing(sim.fluid)
+    behind = int((fl & (P.x > 2.0)).sum())
+    for key, value in {"volume": worst["volume"], "behind": behind, **s}.items():
+        record_property(key, value)
+    assert worst["volume"] < 0.01, worst
+    assert behind > 0
+    assert s["median"] > 0.8 and s["isolated"] < 0.01 * fl.sum(), s
+
+
+def boundary_force(sim):
+    """The water's force (N/m) on every fixed wall and paddle particle, summed: the
+    body-force kernel run with the boundary particles relabelled as body particles (the
+    same pair terms as the rates kernel) and the blocks' as walls."""
+    f, P = sim.fluid, sim.fluid.particles
+    kind = np.where(P.kind == FLUID, FLUID, np.where(P.kind == BODY, WALL, BODY)).astype(P.kind.dtype)
+    fx, fz = np.empty(P.n), np.empty(P.n)
+    f._body_forces(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, kind, f.search.nbr, f.search.nn, f.prm, fx, fz)
+    return np.array([fx.sum(), fz.sum()])
+
+
+def water_momentum(sim):
+    P, fl = fluid_of(sim)
+    return np.array([(P.m[fl] * P.u[fl]).sum(), (P.m[fl] * P.w[fl]).sum()])
+
+
+@pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
+def test_block_thrown_into_water(dx, record_property):
+    """cases/stability/block_drop.toml (a 2400 kg/m³ block hitting still water at 2 m/s),
+    riemann without CSPM (so that the fluid-fluid forces cancel in pairs):
+    - no fluid particle ever gets more than dx/2 inside the block's outline;
+    - the water's momentum budget closes: its change in every step equals dt times its
+      weight and the reactions of the walls and of the block (evaluated at the half step,
+      where the rates are), to 1e-9 of the largest of those impulses;
+    - the block lands and rests on the floor (its centre within 2 mm of the half-extent of
+      its outline at the angle it has then, |w| < 2 cm/s) within 1 s."""
+    sim = case("stability/block_drop.toml", f"fluid.dx={dx}", 'fluid.correction="none"', "run.t_end=1.0")
+    c, dx = sim.coupler, sim.fluid.dx
+    width, height = 0.1, 0.06
+    P, fl = fluid_of(sim)
+    weight = np.array([0.0, -float(P.m[fl].sum()) * G])
+    step = {"impulse": np.zeros(2), "scale": 0.0, "worst": 0.0, "inside": 0, "before": water_momentum(sim)}
+    observe = c.observe
+
+    def observing(solver, t, dt):          # at the half step, after the rates
+        observe(solver, t, dt)
+        on_walls, on_block = boundary_force(sim), c.fluid_force[:2, 0]
+        step["impulse"] = dt * (weight - on_walls - on_block)
+        step["scale"] = max(step["scale"], dt * float(np.abs(np.r_[weight, on_walls, on_block]).max()))
+
+    def watch(sim):
+        now = water_momentum(sim)
+        step["worst"] = max(step["worst"], float(np.abs(now - step["before"] - step["impulse"]).max()))
+        step["before"] = now
+        P, fl = fluid_of(sim)
+        s = c.state
+        cos, sin = math.cos(s["theta"][0]), math.sin(s["theta"][0])
+        rx, rz = P.x[fl] - s["x"][0], P.z[fl] - s["z"][0]
+        xr, zr = cos * rx + sin * rz, -sin * rx + cos * rz
+        deep = (np.abs(xr) < 0.5 * (width - dx)) & (np.abs(zr) < 0.5 * (height - dx))
+        step["inside"] = max(step["inside"], int(deep.sum()))
+
+    c.observe = observing
+    run(sim, watch)
+    for key, value in {"inside": step["inside"], "budget": step["worst"] / step["scale"], "z_end": c.state["z"][0],
+                       "theta_end": c.state["theta"][0], "w_end": c.state["w"][0]}.items():
+        record_property(key, value)
+    assert step["inside"] == 0
+    assert step["worst"] < 1e-9 * step["scale"], step["worst"] / step["scale"]
+    theta = c.state["theta"][0]               # it may tumble on the way down and land on a side
+    rest = 0.5 * (abs(width * math.sin(theta)) + abs(height * math.cos(theta)))
+    assert c.state["z"][0] == pytest.approx(rest, abs=0.002), (c.state["z"][0], theta)
+    assert abs(c.state["w"][0]) < 0.02
+
+
+@pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
+def test_light_block_rides_the_waves(dx, record_property):
+    """cases/stability/light_block_waves.toml (300 kg/m³ in H = 0.05 m, T = 1 s waves), 5 s:
+    stable (the force balance is checked in every step by the coupler); over the last two
+    periods the block's heave range is within 50 % of H (a block 0.12 L long follows the
+    surface), it stays afloat (its centre within H of where it started) and upright
+    (|θ| < 20°), and the fluid force never exceeds five times its weight (no
+    step-to-step amplification of the added-mass kind)."""
+    sim = case("stability/light_block_waves.toml", f"fluid.dx={dx}", "run.t_end=5.0")
+    c = sim.coupler
+    weight = 300.0 * 0.16 * 0.08 * G
+    z0 = c.state["z"][0]
+    rec = []
+    run(sim, lambda sim: rec.append((sim.t, c.state["z"][0], c.state["theta"][0], np.hypot(*c.fluid_force[:2, 0]))))
+    t, z, theta, force = np.array(rec).T
+    last = t >= t[-1] - 2.0
+    H = 0.05
+    for key, value in {"heave_over_H": np.ptp(z[last]) / H, "drift_over_H": np.abs(z - z0).max() / H,
+                       "theta_max_deg": math.degrees(np.abs(theta).max()), "force_over_weight": force.max() / weight}.items():
+        record_property(key, value)
+    assert np.ptp(z[last]) == pytest.approx(H, rel=0.5), np.ptp(z[last]) / H
+    assert np.abs(z - z0).max() < H and np.abs(theta).max() < math.radians(20), (np.abs(z - z0).max(), theta)
+    assert force.max() < 5 * weight, force.max() / weight
+
+
+def test_dense_pile_of_stiff_blocks_never_gains_energy(record_property):
+    """cases/stability/stiff_pile.toml (16 crosses in four rows, contacts ten times the
+    default stiffness), DEM only, 1 s: after every step the kinetic energy is at most the
+    potential energy released since the start (to 1e-6 of it); the pile comes to rest
+    (KE < 1e-4 of the energy released); at rest no contact overlaps past twice the design
+    limit (0.1 % of a sphere radius at four times the weight; 0.12 % measured) and while
+    the blocks hit each other no overlap passes 20 % of a radius (11 % measured: the impact
+    overlap v √(m/k) of a block falling 0.2 m, not a static load)."""
+    sim = case("stability/stiff_pile.toml")
+    w = sim.solids
+    pe0 = w.potential_energy()
+    worst = {"excess": -np.inf, "overlap": 0.0}
+
+    def watch(sim):
+        worst["excess"] = max(worst["excess"], w.kinetic_energy() - (pe0 - w.potential_energy()))
+        worst["overlap"] = max(worst["overlap"], w.max_overlap())
+
+    run(sim, watch)
+    released = pe0 - w.potential_energy()
+    seen = {"excess": worst["excess"] / released, "ke_end": w.kinetic_energy() / released,
+            "overlap_impact": worst["overlap"], "overlap_rest": w.max_overlap()}
+    for key, value in seen.items():
+        record_property(key, value)
+    assert released > 0
+    assert seen["excess"] <= 1e-6, seen
+    assert seen["ke_end"] < 1e-4, seen
+    assert seen["overlap_rest"] < 2 * 0.001 and seen["overlap_impact"] < 0.2, seen
+
+
+@pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
+def test_piston_at_its_largest_stroke_keeps_the_water_in_front(dx, record_property):
+    """cases/stability/piston_stroke.toml (stroke S = 0.28 d, plain paddle against a wall,
+    six periods): after every step no fluid particle is behind the paddle's first row of
+    particles (dx/2 behind its face), and the paddle makes its full stroke (largest
+    excursion S/2 within 1 %)."""
+    sim = case("stability/piston_stroke.toml", f"fluid.dx={dx}")
+    (paddle,) = sim.fluid.moving
+    seen = {"gap": np.inf, "excursion": 0.0}
+
+    def watch(sim):
+        P, fl = fluid_of(sim)
+        seen["gap"] = min(seen["gap"], float(P.x[fl].min()) - paddle.x)
+        seen["excursion"] = max(seen["excursion"], abs(paddle.x - paddle.x0))
+
+    run(sim, watch)
+    record_property("stroke_over_d", paddle.wave.stroke / 0.2)
+    record_property("excursion_over_half_stroke", seen["excursion"] / (0.5 * paddle.wave.stroke))
+    record_property("gap_over_dx", seen["gap"] / sim.fluid.dx)
+    assert paddle.wave.stroke / 0.2 == pytest.approx(0.28, abs=0.01)
+    assert seen["excursion"] == pytest.approx(0.5 * paddle.wave.stroke, rel=0.01)
+    assert seen["gap"] > -0.5 * sim.fluid.dx, seen["gap"] / sim.fluid.dx
+
+
+def test_a_step_far_too_large_is_stopped_with_a_diagnosis(tmp_path, capsys):
+    """cases/stability/too_large_step.toml (CFL 1.6, eight times the stable number): exit 3,
+    the diagnosis names the step, the time, the particles and what went out of range, and
+    the output keeps the frames written before, none of them with a NaN."""
+    out = tmp_path / "unstable.h5"
+    code = main(["run", str(CASES / "stability/too_large_step.toml"), "-o", str(out), "-q",
+                 "--set", "fluid.dx=0.02"])
+    assert code == 3
+    err = capsys.readouterr().err
+    assert "step" in err and "t =" in err and "particle" in err and "x=" in err
+    with h5py.File(out) as f:
+        assert f.attrs["status"].startswith("unstable")
+        assert "000000" in f["frames"]
+        for name in f["frames"]:
+            for key in ("x", "z", "u", "w", "rho", "p"):
+                assert np.isfinite(f["frames"][name][key][:]).all()
