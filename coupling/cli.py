@@ -1,8 +1,10 @@
 """The `sphdem` command: `sphdem run SCENE -o OUT.h5 [--set section.key=value ...]
-[--checkpoint-every TIME]`, `sphdem run [SCENE] --resume OUT.h5`, `sphdem check SCENE`.
-Exit codes: 0 done, 2 bad scene or refused resume (nothing written), 3 unstable,
-130 / 143 stopped by SIGINT / SIGTERM (after writing a checkpoint)."""
+[--checkpoint-every TIME]`, `sphdem run [SCENE] --resume OUT.h5`, `sphdem check SCENE`,
+`sphdem bench TARGET [OPTIONS]` (a benchmark of the source tree's benchmarks/ folder).
+Exit codes: 0 done, 2 bad scene, refused resume (nothing written) or no benchmarks folder,
+3 unstable, 130 / 143 stopped by SIGINT / SIGTERM (after writing a checkpoint)."""
 import argparse
+import importlib.util
 import math
 import re
 import sys
@@ -12,6 +14,8 @@ from . import checkpoint
 from .scene import SceneError, load_scene
 
 UNITS = {"s": 1.0, "min": 60.0, "h": 3600.0}
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+BENCH_TARGETS = {"accuracy": "accuracy_cost.py"}
 
 
 def wall_time(text: str) -> float:
@@ -45,11 +49,29 @@ def _parser():
     c = sub.add_parser("check", help="validate a scene and describe what it builds")
     c.add_argument("scene")
     c.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    b = sub.add_parser("bench", help="run a benchmark of the source tree (accuracy: benchmarks/accuracy_cost.py)")
+    b.add_argument("target", choices=sorted(BENCH_TARGETS))
+    b.add_argument("options", nargs=argparse.REMAINDER, help="passed to the benchmark (try: sphdem bench accuracy -h)")
     return ap
+
+
+def bench(target, options) -> int:
+    """Load benchmarks/TARGET's script from the source tree and run its main(options)."""
+    path = BENCHMARKS / BENCH_TARGETS[target]
+    if not path.is_file():
+        print(f"sphdem: error: bench {target} runs {path}, which is not there: the benchmarks live in the source "
+              "tree (install it with pip install -e . from a checkout)", file=sys.stderr)
+        return 2
+    spec = importlib.util.spec_from_file_location(f"benchmarks.{path.stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.main(options)
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "bench":
+        return bench(args.target, args.options)
     try:
         if args.command == "check":
             from .runner import Simulation

@@ -1,0 +1,84 @@
+"""Scene text of a short numerical wave flume: piston paddle (face at x = 0) with or without
+active absorption, still water at z = 0 over a flat bed, closed by a reflecting wall or by a
+damping zone, elevation gauges. Used by the flume tests (tests/fluid/test_wave_flume.py) and
+the accuracy-cost benchmark (benchmarks/accuracy_cost.py).
+
+The standing-wave flume is one wavelength long against a wall (a resonant length): the
+linear envelope 2H |cos k(x_wall − x)| is 2H at the antinode L/2 and 0 at the node 3L/4.
+"""
+import textwrap
+
+from fluid.wavemaker import LinearWave
+
+SCENE = """
+[run]
+t_end = {t_end}
+
+[fluid]
+dx = {dx}
+depth = {d}
+{fluid}
+
+[[fluid.block]]
+x0 = 0.0
+x1 = {length}
+z0 = {bed}
+z1 = 0.0
+
+[[wall]]
+kind = "tank"
+x0 = -0.4
+x1 = {length}
+z0 = {bed}
+z1 = {top}
+
+[wavemaker]
+H = {H}
+T = {T}
+depth = {d}
+x0 = 0.0
+absorption = {absorption}
+{wavemaker_extra}
+{sponge}
+{gauges}
+"""
+
+# The flume cases' fluid settings (cases/*_wave.toml, docs/wavemaker.md): the low-dissipation
+# Riemann solver without CSPM, Wendland kernel, h = 2 dx.
+FLUME_FLUID = {"beta_min": 0.0, "correction": '"none"', "kernel": '"wendland"', "h_factor": 2.0}
+
+# The test wave: the paper's kd = 1.11 (targets.md §1) in d = 0.2 m, L = 1.131 m, H/d = 0.2.
+D, H, T = 0.2, 0.04, 0.949
+
+
+def flume(folder, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=True, fluid=None,
+          sponge=1.0, strength=10.0, wavemaker_extra="", name="flume"):
+    """Write ``folder``/``name``.toml: paddle face at x = 0, water 0..length, depth d, still
+    water at z = 0, gauges {name: x}; ``end`` "wall" (reflecting) or "sponge" (a damping zone
+    over the last ``sponge`` wavelengths, in front of the wall, σ_max = ``strength``);
+    ``fluid``: [fluid] keys (TOML values as text) over FLUME_FLUID. Returns the path."""
+    L = LinearWave(H, T, d).L
+    zone = (f"[[sponge]]\nx0 = {length - sponge * L}\nx1 = {length}\nstrength = {strength}\n"
+            if end == "sponge" else "")
+    probes = "\n".join(f'[[probe]]\nname = "{g}"\nkind = "elevation"\nx = {x}\n' for g, x in gauges.items())
+    settings = "\n".join(f"{k} = {v}" for k, v in {**FLUME_FLUID, **(fluid or {})}.items())
+    text = SCENE.format(t_end=t_end, dx=dx, d=d, fluid=settings, length=length, bed=-d, top=0.6 * d, H=H, T=T,
+                        absorption=str(absorption).lower(), wavemaker_extra=wavemaker_extra, sponge=zone,
+                        gauges=probes)
+    path = folder / f"{name}.toml"
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+def standing_flume(folder, *, dx, t_end, absorption=True, fluid=None, name="flume"):
+    """The test wave's flume, one wavelength long, closed by a wall; gauges "antinode" at
+    L/2 and "node" at 3L/4."""
+    L = LinearWave(H, T, D).L
+    return flume(folder, d=D, H=H, T=T, dx=dx, length=L, t_end=t_end, gauges={"antinode": 0.5 * L, "node": 0.75 * L},
+                 end="wall", absorption=absorption, fluid=fluid, name=name)
+
+
+def return_time(wave, length):
+    """When the wave reflected at a wall ``length`` from the paddle is back at the paddle:
+    the two-period start-up ramp and a round trip at the group velocity, 2T + 2 length/c_g."""
+    return 2 * wave.T + 2 * length / wave.cg
