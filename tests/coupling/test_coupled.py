@@ -127,21 +127,23 @@ def test_floating_box_settles_to_its_draft_upright(tmp_path):
 
 def test_released_cylinder_accelerates_with_added_mass(tmp_path):
     """ρ_s = 2000 released in settled water: a₀ = g (ρ_s − ρ_w)/(ρ_s + ρ_w) = g/3 with the
-    added mass, against g/2 from buoyancy alone. At R/dx = 5 the lattice boundary drags
-    water along and the measured a₀ is 18 % low (docs/coupling.md): held here to 25 %,
-    and to the issue's 10 % in the slow test below."""
+    added mass, against g/2 from buoyancy alone; within 10 % at R/dx = 5 (9 % low measured,
+    docs/coupling.md). a₀ is the initial acceleration: the slope at release of a parabola
+    fitted to w(t) over the first 30 ms. The acceleration falls as the cylinder speeds up
+    (the scheme's numerical viscosity, about 0.01 m²/s at this spacing, drags it: a mean
+    over 20 ms is 18 % low), so a straight-line fit would measure the drag as well."""
     a = released_cylinder_acceleration(tmp_path, dx=0.01)
-    assert a == pytest.approx(G / 3, rel=0.25)
+    assert a == pytest.approx(G / 3, rel=0.10)
     assert a < 0.8 * G / 2
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="a₀ is 13 % below g/3 at R/dx = 10 with the lattice boundary (docs/coupling.md)")
-def test_released_cylinder_acceleration_within_10_percent(tmp_path):
+def test_released_cylinder_acceleration_at_finer_spacing(tmp_path):
+    """R/dx = 10: within 10 % of g/3 (5 % low measured)."""
     assert released_cylinder_acceleration(tmp_path, dx=0.005) == pytest.approx(G / 3, rel=0.10)
 
 
-def released_cylinder_acceleration(tmp_path, dx):
+def released_cylinder_acceleration(tmp_path, dx, window=0.03):
     release = 0.2
     path = scene(tmp_path, f"""
         name = "cylinder"
@@ -153,11 +155,11 @@ def released_cylinder_acceleration(tmp_path, dx):
         z = 0.5
         release = {release}
         """, dx=dx, width=0.8, depth=0.8)
-    sim, s = run(path, until=release + 0.021)
-    after = (s["t"] > release) & (s["t"] <= release + 0.02)
+    sim, s = run(path, until=release + window + 0.001)
+    after = (s["t"] > release) & (s["t"] <= release + window)
     held = s["t"] < release - 0.01
     assert np.abs(s["w"][held, 0]).max() < 1e-9                      # held still until released
-    return -np.polyfit(s["t"][after], s["w"][after, 0], 1)[0]
+    return -np.polyfit(s["t"][after] - release, s["w"][after, 0], 2)[1]
 
 
 def test_block_on_submerged_slope_stays_put(tmp_path):
