@@ -142,7 +142,8 @@ class Simulation:
             parts.append(f"{f.n_fluid} fluid + {f.particles.n - f.n_fluid} boundary particles, dx = {f.dx:g} m, "
                          f"h = {f.h:.4g} m, c0 = {f.c0:.4g} m/s, scheme {f.scheme}"
                          f"{' (beta_min %g)' % self.scene['fluid']['beta_min'] if f.scheme == 'riemann' else ''}"
-                         f" + {f.correction}, kernel {f.kernel}")
+                         f" + {f.correction}, kernel {f.kernel}"
+                         f"{', shifting %g' % f.shifting.strength if f.shifting is not None else ''}")
         if self.solids is not None:
             w = self.solids
             parts.append(f"DEM: {len(w.names)} blocks ({sum(len(s.radii) for s in w.shapes)} spheres), "

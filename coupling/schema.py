@@ -53,6 +53,8 @@ SCHEMA = {
                           "none for classic", ("auto", "cspm", "none")),
         "alpha": Key(float, 0.02, "", "artificial viscosity α (classic scheme)", low=0.0),
         "delta": Key(float, 0.1, "", "δ-SPH density diffusion coefficient (classic scheme)", low=0.0),
+        "shifting": Key(float, 0.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017; fluid/shifting.py): "
+                        "0 off, 1 their value; keeps the particles evenly spread under breaking waves", low=0.0),
         "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α (paper eq. 11)", positive=True),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),

@@ -6,6 +6,7 @@ from dataclasses import fields
 import numpy as np
 
 from . import boundary, eos, geometry, health, integrate, rates
+from .shifting import Shifting
 from .body_forces import build_body_forces
 from .kernels import SUPPORT
 from .neighbours import Grid, NeighbourSearch
@@ -35,7 +36,7 @@ class FluidSolver:
 
     def __init__(self, *, dx, rho0, c0, c0_factor, depth, h_factor, kernel, scheme, beta_min, correction,
                  alpha, delta, gravity, wall_alpha, layers, cfl, force_factor, reorder_every,
-                 rho_band, blocks, walls, moving=(), damping=(), domain=None):
+                 rho_band, blocks, walls, moving=(), damping=(), domain=None, shifting=0.0):
         self.dx, self.h, self.kernel, self.scheme, self.correction = dx, h_factor * dx, kernel, scheme, correction
         self.rho0, self.g, self.wall_alpha = rho0, gravity, wall_alpha
         self.cfl, self.force_factor, self.reorder_every = cfl, force_factor, reorder_every
@@ -56,6 +57,7 @@ class FluidSolver:
         self._rates = rates.build_rates(scheme, correction, kernel)
         self._body_forces = build_body_forces(scheme, kernel) if self.moving else None
         n = self.particles.n
+        self.shifting = Shifting(shifting, kernel, n) if shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self.saved = [np.empty(n) for _ in range(2)]
@@ -175,6 +177,8 @@ class FluidSolver:
         self._evaluate_rates()
         self.observe_boundaries(self.t + 0.5 * dt, dt)
         integrate.kick_drift(P.x, P.z, P.u, P.w, P.kind, u0, w0, self.ax, self.az, dt)
+        if self.shifting is not None:
+            self.shifting.apply(self, math.sqrt(vmax2), dt)
         for zone in self.damping:
             zone.apply(P, dt)
         self.move_boundaries(self.t + dt)

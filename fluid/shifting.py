@@ -1,0 +1,108 @@
+"""Particle shifting: after each step's drift, every fluid particle is moved a little
+down the gradient of the particle concentration, which keeps the particles spread out
+evenly where low numerical dissipation lets them crowd or pair under breaking waves
+(docs/stability.md). The δ+-SPH form of Sun, Colagrossi, Marrone & Zhang (2017, eq. 13),
+after Lind et al. (2012):
+
+  δr_i = −C_s · CFL · Ma · (2h)² Σ_j [1 + R (W_ij / W(dx))^n] ∇_i W_ij V_j,
+
+Ma = max|u| / c0, R = 0.2, n = 4 (the tensile term that keeps pairs apart), the sum
+over fluid and boundary neighbours (boundaries repel) and C_s the scene's
+``fluid.shifting`` (1 is Sun et al.'s value, 0 switches it off). Near the free surface
+the concentration gradient is the surface's own: there the shift keeps only its part
+along the surface. A particle counts as near the surface when its kernel sum
+Γ_i = Σ_j V_j W_ij (self included) is below 0.9, and is not shifted at all below 0.6
+(a splash or the surface row itself); the surface normal is −∇Γ/|∇Γ|. A shift is never
+longer than 0.1 dx. Density and velocity are not re-interpolated to the new position
+(the shifts are small and that first-order correction is left out, as in Sun et al.).
+"""
+import math
+
+import numpy as np
+from numba import prange
+
+from .kernels import KERNELS
+from .particles import FLUID
+from .specialise import specialise
+
+R_TENSILE, N_TENSILE = 0.2, 4
+SURFACE, SPLASH = 0.9, 0.6
+CAP = 0.1          # largest shift, in dx
+
+
+def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
+    """sx, sz: the shift of every fluid particle (0 for the others). Parts: ``kernel``."""
+    w_dx = kernel(dx, h)[0]
+    w_0 = kernel(0.0, h)[0]
+    cap = CAP * dx
+    for i in prange(x.size):
+        ox = 0.0
+        oz = 0.0
+        if kind[i] == FLUID:
+            gx = 0.0
+            gz = 0.0
+            nx = 0.0
+            nz = 0.0
+            gamma = w_0 * m[i] / rho[i]
+            for s in range(nn[i]):
+                j = nbr[i, s]
+                rx = x[i] - x[j]
+                rz = z[i] - z[j]
+                r = math.sqrt(rx * rx + rz * rz)
+                wij, f = kernel(r, h)
+                v = m[j] / rho[j]
+                gamma += v * wij
+                q = wij / w_dx
+                t = v * f * (1.0 + R_TENSILE * q ** N_TENSILE)
+                gx += t * rx
+                gz += t * rz
+                nx += v * f * rx
+                nz += v * f * rz
+            if gamma >= SPLASH:
+                ox = -coef * gx
+                oz = -coef * gz
+                if gamma < SURFACE:
+                    norm = math.sqrt(nx * nx + nz * nz)
+                    if norm > 0.0:
+                        ex = -nx / norm        # outward normal, −∇Γ/|∇Γ|, ∇Γ = Σ V F r_ij
+                        ez = -nz / norm
+                        along = ox * ex + oz * ez
+                        ox -= along * ex
+                        oz -= along * ez
+                size = math.sqrt(ox * ox + oz * oz)
+                if size > cap:
+                    ox *= cap / size
+                    oz *= cap / size
+        sx[i] = ox
+        sz[i] = oz
+
+
+_BUILT = {}
+
+
+def build_shift(kernel: str):
+    """The shifting kernel for a smoothing kernel, compiled once."""
+    if kernel not in _BUILT:
+        _BUILT[kernel] = specialise(shift_template, kernel, kernel=KERNELS[kernel])
+    return _BUILT[kernel]
+
+
+class Shifting:
+    """Applies the shift to a solver's particles once a step (``apply``)."""
+
+    def __init__(self, strength: float, kernel: str, n: int):
+        self.strength = strength
+        self._shift = build_shift(kernel)
+        self.sx, self.sz = np.zeros(n), np.zeros(n)
+
+    def apply(self, solver, vmax, dt):
+        """Shift the fluid particles of ``solver`` for a step dt whose largest speed was vmax:
+        coef = C_s · CFL · Ma · (2h)² = 4 C_s h vmax dt, with the step's own Courant number
+        CFL = c0 dt / h and Ma = vmax / c0."""
+        P, s = solver.particles, solver.search
+        if self.sx.size != P.n:
+            self.sx, self.sz = np.zeros(P.n), np.zeros(P.n)
+        coef = 4.0 * self.strength * solver.h * vmax * dt
+        self._shift(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, self.sx, self.sz)
+        P.x += self.sx
+        P.z += self.sz

@@ -1,0 +1,94 @@
+"""Particle shifting (fluid/shifting.py): on an even lattice nothing moves; a particle
+pushed towards a neighbour is shifted back away from it, by the δ+-SPH amount; at the free
+surface the shift keeps only its part along the surface; and with shifting on, breaking
+waves no longer crowd the particles (tests/test_stability.py, docs/stability.md)."""
+import math
+
+import numpy as np
+import pytest
+
+from coupling.runner import Simulation
+from coupling.scene import load_scene
+from fluid.particles import FLUID
+from fluid.kernels import KERNELS
+from fluid.shifting import CAP, N_TENSILE, R_TENSILE, SPLASH, SURFACE, Shifting
+
+from ..conftest import write_tank
+
+
+@pytest.fixture
+def tank(tmp_path):
+    """A 0.6 m × 0.3 m still tank at dx = 0.02 m, Wendland h = 2 dx, shifting on."""
+    path = write_tank(tmp_path, dx=0.02, width=0.6, depth=0.3,
+                      fluid_extra='kernel = "wendland"\nh_factor = 2.0\nshifting = 1.0')
+    return Simulation(load_scene(path), str(path))
+
+
+def shifts(sim, vmax=1.0, dt=1e-4):
+    f = sim.fluid
+    s = Shifting(1.0, f.kernel, f.particles.n)
+    f.search.update(f.particles.x, f.particles.z, f.particles.kind)
+    s._shift(f.particles.x, f.particles.z, f.particles.rho, f.particles.m, f.particles.kind, f.search.nbr,
+             f.search.nn, f.h, f.dx, 4.0 * f.h * vmax * dt, s.sx, s.sz)
+    return s.sx, s.sz
+
+
+def interior(P, dx, margin=5):
+    fl = P.kind == FLUID
+    return fl & (P.x > margin * dx) & (P.x < P.x[fl].max() - margin * dx) & (P.z > margin * dx) & \
+        (P.z < P.z[fl].max() - margin * dx)
+
+
+def test_even_lattice_is_left_alone_and_a_pushed_particle_moves_back(tank):
+    """Away from surface and walls the lattice's shifts vanish to round-off (relative to a
+    cap-sized shift); a particle moved 0.2 dx towards its right neighbour is shifted back
+    to the left, along x, by a fraction of its displacement."""
+    P, dx = tank.fluid.particles, tank.fluid.dx
+    sx, sz = shifts(tank)
+    inner = interior(P, dx)
+    assert np.hypot(sx[inner], sz[inner]).max() < 1e-9 * CAP * dx
+    i = int(np.flatnonzero(inner)[len(np.flatnonzero(inner)) // 2])
+    P.x[i] += 0.2 * dx
+    sx, sz = shifts(tank, vmax=10.0, dt=1e-3)
+    assert sx[i] < 0.0 and abs(sz[i]) < 1e-6 * abs(sx[i])
+    assert abs(sx[i]) < 0.2 * dx
+
+
+def test_free_surface_particles_shift_only_along_the_surface(tank):
+    """Under a flat free surface the concentration gradient points straight into the water:
+    unprojected, the shift would lift the top row out of it (computed here for one top
+    particle, from the kernel); the top row's shift is zero to round-off."""
+    f = tank.fluid
+    P, dx, h = f.particles, f.dx, f.h
+    fl = P.kind == FLUID
+    top = fl & (P.z > P.z[fl].max() - 0.5 * dx) & (P.x > 5 * dx) & (P.x < 0.6 - 5 * dx)
+    vmax, dt = 10.0, 1e-3
+    sx, sz = shifts(tank, vmax, dt)
+    i = int(np.flatnonzero(top)[0])
+    kernel = KERNELS[f.kernel]
+    w_dx = kernel(dx, h)[0]
+    grad, gamma = np.zeros(2), kernel(0.0, h)[0] * P.m[i] / P.rho[i]
+    for j in f.search.nbr[i, :f.search.nn[i]]:
+        r = np.array([P.x[i] - P.x[j], P.z[i] - P.z[j]])
+        w, F = kernel(float(np.hypot(*r)), h)
+        grad += P.m[j] / P.rho[j] * F * (1 + R_TENSILE * (w / w_dx) ** N_TENSILE) * r
+        gamma += P.m[j] / P.rho[j] * w
+    unprojected = -4.0 * h * vmax * dt * grad
+    assert SPLASH <= gamma < SURFACE                   # a near-surface particle, not a splash
+    assert unprojected[1] > 0.1 * CAP * dx and abs(unprojected[0]) < 1e-9 * unprojected[1]
+    assert np.hypot(sx[top], sz[top]).max() < 1e-9 * unprojected[1]
+
+
+def test_shift_is_the_delta_plus_amount_and_capped(tank):
+    """On an uneven patch the shift is proportional to 4 h max|u| dt (Sun et al. 2017:
+    CFL·Ma·(2h)²) until it reaches the cap of 0.1 dx."""
+    P, dx = tank.fluid.particles, tank.fluid.dx
+    rng = np.random.default_rng(1)
+    inner = interior(P, dx)
+    P.x[inner] += 0.05 * dx * rng.standard_normal(inner.sum())
+    small = np.hypot(*shifts(tank, vmax=1.0, dt=1e-5))[inner]
+    double = np.hypot(*shifts(tank, vmax=2.0, dt=1e-5))[inner]
+    assert double == pytest.approx(2 * small, rel=1e-9)
+    huge = np.hypot(*shifts(tank, vmax=100.0, dt=1.0))[inner]
+    assert huge.max() == pytest.approx(CAP * dx, rel=1e-12)
+    assert math.isfinite(small.max()) and small.max() < CAP * dx
