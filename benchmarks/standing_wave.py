@@ -7,6 +7,8 @@ range of about 0.016 m) and the wall time.
     python benchmarks/standing_wave.py                 # the paper's spacing, dx = 0.01 m
     python benchmarks/standing_wave.py --dx 0.02       # coarser, about 8 times cheaper
     python benchmarks/standing_wave.py --set fluid.beta_min=0.05 ...
+    python benchmarks/standing_wave.py --report OUT.h5 # analyse a run of the case made by
+                                                       # `sphdem run` (e.g. in pieces, --resume)
 
 At dx = 0.01 m the flume holds about 43,000 fluid particles and 30 s take about 260,000
 steps: over an hour on two cores.
@@ -17,20 +19,18 @@ import math
 import os
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from coupling.runner import run as run_scene  # noqa: E402
-from coupling.scene import load_scene  # noqa: E402
+from coupling.scene import load_scene, validate  # noqa: E402
 from coupling.waves import analyse, read_gauges  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
@@ -54,30 +54,40 @@ def main(argv=None):
     ap.add_argument("--out", default=str(ROOT / "docs" / "validation"), help="where the .md and .png go")
     ap.add_argument("--h5", default=None, help="keep the run's HDF5 file here")
     ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    ap.add_argument("--report", metavar="OUT.h5", help="run nothing: analyse this output of the case (its "
+                    "resolved scene, gauges and wall time are read from the file; the window ends at its last time)")
     args = ap.parse_args(argv)
-    if args.threads:
-        import numba
+    import h5py
+    import numba
 
+    if args.threads:
         numba.set_num_threads(args.threads)
-    sets = [f"run.t_end={args.t_end}", "output.frames=false", "output.probe_dt=0.01"] + args.set
-    if args.dx:
-        sets.append(f"fluid.dx={args.dx}")
-    scene = load_scene(CASE, sets)
+    if args.report:
+        h5 = Path(args.report)
+        import tomllib
+
+        with h5py.File(h5) as hf:
+            scene = validate(tomllib.loads(hf.attrs["scene"]))
+        threads = args.threads or None          # the file does not record them: say with --threads
+    else:
+        sets = [f"run.t_end={args.t_end}", "output.frames=false", "output.probe_dt=0.01"] + args.set
+        if args.dx:
+            sets.append(f"fluid.dx={args.dx}")
+        scene = load_scene(CASE, sets)
+        h5 = Path(args.h5) if args.h5 else Path(tempfile.mkdtemp()) / "standing_wave.h5"
+        code = run_scene(scene, h5, str(CASE), progress=sys.stderr.isatty())
+        if code != 0:
+            raise SystemExit(f"the run stopped with exit code {code}; output in {h5}")
+        threads = numba.get_num_threads()
     wm, f = scene["wavemaker"], scene["fluid"]
     wave = LinearWave(wm["H"], wm["T"], wm["depth"], scene["run"]["gravity"])
     x_wall = max(w["x1"] for w in scene["wall"] if w["kind"] == "tank")
-    h5 = Path(args.h5) if args.h5 else Path(tempfile.mkdtemp()) / "standing_wave.h5"
-    start = time.perf_counter()
-    code = run_scene(scene, h5, str(CASE), progress=sys.stderr.isatty())
-    wall = time.perf_counter() - start
-    if code != 0:
-        raise SystemExit(f"the run stopped with exit code {code}; output in {h5}")
     gauges = read_gauges(h5, wm["swl"])
-    import h5py
-
     with h5py.File(h5) as hf:
         steps, xs = int(hf["run/step"][-1]), {n: float(hf[f"probes/{n}"].attrs["x"]) for n in gauges}
-    t0, t1 = args.window, args.t_end
+        t_last, wall = float(hf["run/t"][-1]), float(hf["run/wall_s"][-1])
+        status = hf.attrs["status"]
+    t0, t1 = args.window, t_last
     rows = []
     for name, (t, eta) in gauges.items():
         s = analyse(t, eta, t0, t1)
@@ -109,17 +119,15 @@ def main(argv=None):
 
     scheme = (f"{f['scheme']}" + (f" (beta_min {f['beta_min']:g})" if f["scheme"] == "riemann" else "")
               + f", correction {f['correction']}, {f['kernel']} kernel, h = {f['h_factor']:g} dx")
-    import numba
-
-    threads = numba.get_num_threads()
     lines = ["# Standing wave in the paper's flume (§5, Fig. 5)", "",
              f"`benchmarks/standing_wave.py{(' ' + ' '.join(argv or sys.argv[1:])) if (argv or sys.argv[1:]) else ''}`, "
-             f"{datetime.date.today()}, {threads} numba thread(s) on a {os.cpu_count()}-core machine shared with other "
-             "jobs. Case `cases/standing_wave.toml`: flume 9.0 m, piston "
+             f"{datetime.date.today()}, {threads or 'unrecorded'} numba thread(s) on a {os.cpu_count()}-core machine "
+             "shared with other jobs. Case `cases/standing_wave.toml`: flume 9.0 m, piston "
              f"at x = {wm['x0']} m with active absorption ({wm['gain']} gain), vertical wall at x = {x_wall:g} m, "
              f"d = {wm['depth']} m, H = {wm['H']} m, T = {wm['T']} s (linear theory: L = {wave.L:.4f} m, "
              f"stroke S = {wave.stroke:.4f} m), **dx = {dx:g} m** (H/dx = {wm['H'] / dx:.0f}), scheme {scheme}. "
-             f"{t1:g} s of flume time: {steps} steps in **{wall / 60:.1f} min** of wall time.", "",
+             f"{t1:.3g} s of flume time ({status}): {steps} steps in **{wall / 60:.1f} min** of wall time (summed over "
+             "the pieces of a resumed run).", "",
              "![gauges](standing_wave.png)", "",
              f"Envelope over {t0:g} s ≤ t ≤ {t1:g} s (after the wave reflected at the wall has come back past the "
              "gauges): highest and lowest η and their range, against the linear standing wave "
