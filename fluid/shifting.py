@@ -26,7 +26,7 @@ from .particles import FLUID
 from .specialise import specialise
 
 R_TENSILE, N_TENSILE = 0.2, 4
-SURFACE, SPLASH = 0.9, 0.6
+SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
 
 

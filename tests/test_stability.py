@@ -130,12 +130,11 @@ def test_violent_dam_break_on_a_wall_stays_in_the_tank(dx, record_property):
 
 @pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
 def test_plunging_breaker_overtops_the_crown_wall_stably(dx, record_property):
-    """cases/stability/overtopping.toml for 6 s (seven waves): stable; the water's volume
-    Σ m/ρ stays within 1 % of the start's (mass itself is exact: particles keep their
-    mass); water went over the crown wall and lies in the basin behind it. The packing is
-    recorded, with a loose guard on it (median nearest-neighbour spacing above 0.8 dx at
-    the end): under breaking waves the particles crowd (0.85 dx measured at dx = 0.02 m),
-    a defect docs/stability.md describes."""
+    """cases/stability/overtopping.toml for 6 s (seven waves), with particle shifting:
+    stable; the water's volume Σ m/ρ stays within 1 % of the start's (mass itself is
+    exact: particles keep their mass); water went over the crown wall and lies in the basin
+    behind it; the particles stay evenly spread (median nearest-neighbour spacing above
+    0.9 dx at the end: 0.91 measured at dx = 0.02 m, 0.85 without shifting; docs/stability.md)."""
     sim = case("stability/overtopping.toml", f"fluid.dx={dx}")
     P, fl = fluid_of(sim)
     volume0 = float((P.m[fl] / P.rho[fl]).sum())
@@ -154,7 +153,7 @@ def test_plunging_breaker_overtops_the_crown_wall_stably(dx, record_property):
         record_property(key, value)
     assert worst["volume"] < 0.01, worst
     assert behind > 0
-    assert s["median"] > 0.8 and s["isolated"] < 0.01 * fl.sum(), s
+    assert s["median"] > 0.9 and s["isolated"] < 0.01 * fl.sum(), s
 
 
 def boundary_force(sim):

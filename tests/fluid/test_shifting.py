@@ -57,7 +57,8 @@ def test_even_lattice_is_left_alone_and_a_pushed_particle_moves_back(tank):
 def test_free_surface_particles_shift_only_along_the_surface(tank):
     """Under a flat free surface the concentration gradient points straight into the water:
     unprojected, the shift would lift the top row out of it (computed here for one top
-    particle, from the kernel); the top row's shift is zero to round-off."""
+    particle, from the kernel); the top row's shift is zero to round-off, and so is the
+    next row's."""
     f = tank.fluid
     P, dx, h = f.particles, f.dx, f.h
     fl = P.kind == FLUID
@@ -77,6 +78,10 @@ def test_free_surface_particles_shift_only_along_the_surface(tank):
     assert SPLASH <= gamma < SURFACE                   # a near-surface particle, not a splash
     assert unprojected[1] > 0.1 * CAP * dx and abs(unprojected[0]) < 1e-9 * unprojected[1]
     assert np.hypot(sx[top], sz[top]).max() < 1e-9 * unprojected[1]
+    # nor is the row beneath it (a thinner surface layer lifted it by the cap, and the
+    # breakwater's still-water pressure rose 11 %: docs/fluid.md)
+    second = fl & (np.abs(P.z - (P.z[fl].max() - dx)) < 0.1 * dx) & (P.x > 5 * dx) & (P.x < 0.6 - 5 * dx)
+    assert second.sum() > 10 and np.abs(sz[second]).max() < 1e-9 * unprojected[1]
 
 
 def test_shift_is_the_delta_plus_amount_and_capped(tank):
