@@ -89,11 +89,12 @@ def report(h5):
         first, last = (f["frames"][n] for n in (sorted(f["frames"])[0], sorted(f["frames"])[-1]))
         low = [np.sum((g["kind"][:] == 0) & (g["z"][:] < -0.3)) for g in (first, last)]
         rho = [g["rho"][:][g["kind"][:] == 0].mean() for g in (first, last)]
-        lines += ["", f"Target H = 0.14 m. A falling mean level with the particle count fixed means the water "
-                  f"lost volume: the lowest 0.1 m of the flume holds {low[1] / low[0]:.2f} times the fluid "
-                  f"particles it started with while the mean density went from {rho[0]:.1f} to {rho[1]:.1f} "
-                  "kg/m³, i.e. particles crowd together below the breaking waves without the density "
-                  "rising (particle clumping, an instability of the scheme here, not a loss of water).", ""]
+        lines += ["", f"Target H = 0.14 m. Particle packing, the check on the mean level: the lowest 0.1 m of "
+                  f"the flume holds {low[1] / low[0]:.2f} times the fluid particles it started with while the "
+                  f"mean density went from {rho[0]:.1f} to {rho[1]:.1f} kg/m³. A ratio well above 1 with the "
+                  "density unchanged means the particles crowd together under the breaking waves and the mean "
+                  "level falls without any water being lost (1.72 and an 11 cm fall by t = 19 s in the run of "
+                  "2026-12-12, without particle shifting; docs/stability.md).", ""]
         times = [t for t in np.arange(14.0, 15.01, 0.2) if t <= t_end + 1e-9] or list(np.linspace(0.5 * t_end, t_end, 6))
         snapshots(f, times, "breakwater_snapshots.png")
         lines += ["## Flow near the slope (like the paper's Fig. 8)", "", "![snapshots](breakwater_snapshots.png)", ""]
