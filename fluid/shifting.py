@@ -11,8 +11,10 @@ over fluid and boundary neighbours (boundaries repel) and C_s the scene's
 ``fluid.shifting`` (1 is Sun et al.'s value, 0 switches it off). Near the free surface
 the concentration gradient is the surface's own: there the shift keeps only its part
 along the surface. A particle counts as near the surface when its kernel sum
-Γ_i = Σ_j V_j W_ij (self included) is below 0.9, and is not shifted at all below 0.6
-(a splash or the surface row itself); the surface normal is −∇Γ/|∇Γ|. A shift is never
+Γ_i = Σ_j V_j W_ij (self included) is below 0.99, the whole layer whose kernel the
+surface cuts (with 0.9 the rows beneath were lifted into the surface layer: docs/fluid.md),
+and is not shifted at all below 0.6 (a splash or the surface row itself); the surface
+normal is −∇Γ/|∇Γ|. A shift is never
 longer than 0.1 dx. Density and velocity are not re-interpolated to the new position
 (the shifts are small and that first-order correction is left out, as in Sun et al.).
 """
@@ -88,21 +90,25 @@ def build_shift(kernel: str):
 
 
 class Shifting:
-    """Applies the shift to a solver's particles once a step (``apply``)."""
+    """The shift of a solver's fluid particles, computed (``shifts``) and applied (``apply``)
+    once a step."""
 
     def __init__(self, strength: float, kernel: str, n: int):
         self.strength = strength
         self._shift = build_shift(kernel)
         self.sx, self.sz = np.zeros(n), np.zeros(n)
 
-    def apply(self, solver, vmax, dt):
-        """Shift the fluid particles of ``solver`` for a step dt whose largest speed was vmax:
-        coef = C_s · CFL · Ma · (2h)² = 4 C_s h vmax dt, with the step's own Courant number
-        CFL = c0 dt / h and Ma = vmax / c0."""
+    def shifts(self, solver, vmax, dt):
+        """The shift (sx, sz) of every particle of ``solver`` for a step dt whose largest
+        speed was vmax: coef = C_s · CFL · Ma · (2h)² = 4 C_s h vmax dt, with the step's own
+        Courant number CFL = c0 dt / h and Ma = vmax / c0."""
         P, s = solver.particles, solver.search
-        if self.sx.size != P.n:
-            self.sx, self.sz = np.zeros(P.n), np.zeros(P.n)
         coef = 4.0 * self.strength * solver.h * vmax * dt
         self._shift(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, self.sx, self.sz)
-        P.x += self.sx
-        P.z += self.sz
+        return self.sx, self.sz
+
+    def apply(self, solver, vmax, dt):
+        """Move the fluid particles of ``solver`` by their shift."""
+        sx, sz = self.shifts(solver, vmax, dt)
+        solver.particles.x += sx
+        solver.particles.z += sz

@@ -6,11 +6,11 @@ from dataclasses import fields
 import numpy as np
 
 from . import boundary, eos, geometry, health, integrate, rates
-from .shifting import Shifting
 from .body_forces import build_body_forces
 from .kernels import SUPPORT
 from .neighbours import Grid, NeighbourSearch
 from .particles import FLUID, WALL, Particles
+from .shifting import Shifting
 
 
 class FluidSolver:

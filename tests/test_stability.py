@@ -71,9 +71,9 @@ def test_still_tank_stays_still(t_end, record_property):
     level, due = [], [0.5]
 
     def watch(sim):
-        P, fl = fluid_of(sim)
+        P = sim.fluid.particles
         key = "speed" if sim.t > 0.5 else "start_speed"
-        seen[key] = max(seen[key], float(np.sqrt(P.u[fl] ** 2 + P.w[fl] ** 2).max()) / math.sqrt(G * depth))
+        seen[key] = max(seen[key], sim.fluid.max_speed() / math.sqrt(G * depth))
         if sim.t >= due[0]:
             due[0] += 0.5
             level.append((sim.t, sim.probes[1].sample(sim.fluid)))

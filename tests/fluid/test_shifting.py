@@ -26,11 +26,9 @@ def tank(tmp_path):
 
 def shifts(sim, vmax=1.0, dt=1e-4):
     f = sim.fluid
-    s = Shifting(1.0, f.kernel, f.particles.n)
     f.search.update(f.particles.x, f.particles.z, f.particles.kind)
-    s._shift(f.particles.x, f.particles.z, f.particles.rho, f.particles.m, f.particles.kind, f.search.nbr,
-             f.search.nn, f.h, f.dx, 4.0 * f.h * vmax * dt, s.sx, s.sz)
-    return s.sx, s.sz
+    sx, sz = Shifting(1.0, f.kernel, f.particles.n).shifts(f, vmax, dt)
+    return sx.copy(), sz.copy()
 
 
 def interior(P, dx, margin=5):
