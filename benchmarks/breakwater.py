@@ -9,6 +9,7 @@ displacement and rotation, the fluid force on the blocks, wall time and particle
 """
 import argparse
 import datetime
+import os
 import platform
 import subprocess
 import sys
@@ -55,14 +56,17 @@ def snapshots(f, times, name):
     plt.close(fig)
 
 
-def report(h5):
+def report(h5, threads=None):
+    """Write docs/validation/breakwater.md and its figures from the output ``h5``; ``threads``,
+    which the file does not record, goes in the wall-time sentence."""
     with h5py.File(h5) as f:
         t_end, wall = f["run/t"][-1], f["run/wall_s"][-1]
         lines = ["# Breakwater: waves on a 1:1.75 slope of cross blocks with a crown wall", "",
                  f"`benchmarks/breakwater.py`, {datetime.date.today()}, {platform.node()} (2 cores). "
                  f"Case `cases/breakwater.toml` as run (root attribute `scene` of the output), "
                  f"simulated to t = {t_end:.2f} s in {f['run/step'][-1]} steps"
-                 + f", {wall / 60:.1f} min of wall time (one thread, the machine shared with other jobs).", ""]
+                 + f", {wall / 60:.1f} min of wall time ({threads or 'unrecorded'} numba thread(s) on a "
+                 f"{os.cpu_count()}-core machine shared with other jobs).", ""]
         scene = f.attrs["scene"]
         dx = [l for l in scene.splitlines() if l.startswith("dx = ")][0]
         kind = f[f"frames/{sorted(f['frames'])[0]}/kind"][:]
@@ -162,16 +166,20 @@ def main():
     ap.add_argument("--report", help="report on an existing output instead of running")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("-o", "--output", default=str(ROOT / "breakwater.h5"))
+    ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); "
+                    "with --report, what the run used (the file does not record it)")
     args = ap.parse_args()
     if args.report:
-        return report(args.report)
+        return report(args.report, args.threads or None)
     cmd = [sys.executable, "-m", "coupling.cli", "run", str(CASE), "-o", args.output, "-q"]
+    if args.threads:
+        cmd += ["--threads", str(args.threads)]
     for s in args.set:
         cmd += ["--set", s]
     rc = subprocess.call(cmd)
     if rc:
         sys.exit(rc)
-    report(args.output)
+    report(args.output, args.threads or os.cpu_count())
 
 
 if __name__ == "__main__":
