@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import solids.world as dem_world  # noqa: E402
 from solids import shapes  # noqa: E402
-from solids.contact import G, ContactLaw  # noqa: E402
+from solids.contact import ContactLaw  # noqa: E402
 
 RHO, LENGTH, WIDTH, PITCH, ROWS = 2400.0, 0.05, 0.0167, 0.055, 5
 CROSS = shapes.cross(LENGTH, WIDTH, spacing=WIDTH / 3, radius=WIDTH / 2)
