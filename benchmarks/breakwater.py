@@ -29,6 +29,8 @@ OUT = ROOT / "docs" / "validation"
 CROWN = {"p8": (2.45, 2.05), "p9": (1.0, 0.8), "p10": (0.5, 0.4)}
 SLOPE = {"p5": 1.8, "p6": 2.2, "p7": 3.2}
 SMOOTH = 5            # samples (probe_dt = 2 ms) in the running mean of the pressure peaks
+T_WAVE = 1.2          # s, the case's wave period: one peak per period in the per-wave statistic
+SETTLED = 10.0        # s, from when the wave train at the slope is steady (the gauge table)
 
 
 def snapshots(f, times, name):
@@ -111,7 +113,10 @@ def report(h5, threads=None):
                 ax.plot(t, p, lw=0.7, label=n)
                 late = t > 2.0
                 smooth = np.convolve(p, np.ones(SMOOTH) / SMOOTH, mode="same")
-                rows.append((n, g.attrs["x"], g.attrs["z"], p[late].max(), smooth[late].max(), p[late].min()))
+                starts = np.arange(SETTLED, t[-1] - T_WAVE + 1e-9, T_WAVE)
+                per_wave = [smooth[(t >= a) & (t < a + T_WAVE)].max() for a in starts]
+                rows.append((n, g.attrs["x"], g.attrs["z"], p[late].max(), smooth[late].max(),
+                             np.median(per_wave) if per_wave else np.nan, p[late].min()))
             ax.legend(fontsize=7, ncol=7)
             ax.set_ylabel("p (kPa)")
             ax.grid(alpha=0.3)
@@ -123,18 +128,22 @@ def report(h5, threads=None):
         plt.close(fig)
         lines += ["## Pressures (Fig. 9-10)", "", "![pressure](breakwater_pressure.png)", "",
                   "| point | x (m) | z (m) | peak (kPa) | peak of the 10 ms mean (kPa) | same less still-water "
-                  "ρgd (kPa) | lowest (kPa) | paper computed / measured peak (kPa) | 10 ms peak vs measured |",
-                  "|---|---|---|---|---|---|---|---|---|"]
-        for n, x, z, peak, smooth_peak, low in rows:
+                  f"ρgd (kPa) | median peak per wave, t ≥ {SETTLED:g} s (kPa) | lowest (kPa) | paper computed / "
+                  "measured peak (kPa) | 10 ms peak vs measured | median per wave vs measured |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for n, x, z, peak, smooth_peak, wave_peak, low in rows:
             dynamic = smooth_peak - 9.81 * max(-z, 0.0)
             ref = CROWN.get(n) or ((SLOPE[n], None) if n in SLOPE else None)
             refs = "" if ref is None else (f"{ref[0]} / {ref[1]}" if ref[1] else f"{ref[0]} / -")
-            vs = f"{smooth_peak / ref[1] - 1:+.0%}" if ref and ref[1] else ""
-            lines.append(f"| {n} | {x:.4f} | {z:.3f} | {peak:.2f} | {smooth_peak:.2f} | {dynamic:.2f} | {low:.2f} | "
-                         f"{refs} | {vs} |")
+            vs, vs_wave = ((f"{smooth_peak / ref[1] - 1:+.0%}", f"{wave_peak / ref[1] - 1:+.0%}")
+                           if ref and ref[1] else ("", ""))
+            lines.append(f"| {n} | {x:.4f} | {z:.3f} | {peak:.2f} | {smooth_peak:.2f} | {dynamic:.2f} | "
+                         f"{wave_peak:.2f} | {low:.2f} | {refs} | {vs} | {vs_wave} |")
         lines += ["", "Aim: crown-wall peaks within 25 % of the measured ones (the paper's model overshoots by "
                   "20-25 %). Peaks are taken after t = 2 s (the start-up acoustics excluded); the 10 ms running "
-                  "mean is closer to what a pressure cell records than single-step SPH spikes.", ""]
+                  "mean is closer to what a pressure cell records than single-step SPH spikes; the median over "
+                  f"the waves of each period's peak (windows of T = {T_WAVE:g} s from t = {SETTLED:g} s) says what "
+                  "a typical wave gives, where the largest peak is one wave's.", ""]
         names = sorted(f["bodies"])
         fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
         lines += ["## Blocks (the paper left block forces and motion to future work)", "",
