@@ -3,7 +3,7 @@ then docs/validation/breakwater.md with snapshots near the slope at t = 14.0-15.
 pressure series at points 1-10 beside the paper's peaks, each block's largest
 displacement and rotation, the fluid force on the blocks, wall time and particle counts.
 
-    python benchmarks/breakwater.py                 # runs the case (about an hour), then reports
+    python benchmarks/breakwater.py --set run.cfl=0.3   # the case at dx = 0.01 m (1.6 h on one thread)
     python benchmarks/breakwater.py --report OUT.h5  # reports on an existing run
     python benchmarks/breakwater.py --set fluid.dx=0.02 --set run.t_end=6   # a coarse look
 """
@@ -71,10 +71,11 @@ def report(h5, threads=None):
                  f"{os.cpu_count()}-core machine shared with other jobs).", ""]
         scene = f.attrs["scene"]
         dx = [l for l in scene.splitlines() if l.startswith("dx = ")][0]
+        cfl = [l for l in scene.splitlines() if l.startswith("cfl = ")][0].split("=")[1].strip()
         kind = f[f"frames/{sorted(f['frames'])[0]}/kind"][:]
         absorption = [l for l in scene.splitlines() if l.startswith("absorption = ")][0].split("=")[1].strip()
         face = [f["frames"][n]["x"][:][f["frames"][n]["kind"][:] == 2].max() for n in sorted(f["frames"])]
-        lines += [f"Spacing {dx.split('=')[1].strip()} m; particles: {np.sum(kind == 0)} fluid, "
+        lines += [f"Spacing {dx.split('=')[1].strip()} m, CFL number {cfl}; particles: {np.sum(kind == 0)} fluid, "
                   f"{np.sum(kind == 1)} wall, {np.sum(kind == 2)} piston, {np.sum(kind == 3)} on the blocks. "
                   f"Active absorption: {absorption}; the paddle's last particle row moved between "
                   f"x = {min(face):.3f} and {max(face):.3f} m."
