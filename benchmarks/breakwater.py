@@ -13,6 +13,7 @@ import os
 import platform
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import h5py
@@ -29,7 +30,6 @@ OUT = ROOT / "docs" / "validation"
 CROWN = {"p8": (2.45, 2.05), "p9": (1.0, 0.8), "p10": (0.5, 0.4)}
 SLOPE = {"p5": 1.8, "p6": 2.2, "p7": 3.2}
 SMOOTH = 5            # samples (probe_dt = 2 ms) in the running mean of the pressure peaks
-T_WAVE = 1.2          # s, the case's wave period: one peak per period in the per-wave statistic
 SETTLED = 10.0        # s, from when the wave train at the slope is steady (the gauge table)
 
 
@@ -69,20 +69,20 @@ def report(h5, threads=None):
                  f"simulated to t = {t_end:.2f} s in {f['run/step'][-1]} steps"
                  + f", {wall / 60:.1f} min of wall time ({threads or 'unrecorded'} numba thread(s) on a "
                  f"{os.cpu_count()}-core machine shared with other jobs).", ""]
-        scene = f.attrs["scene"]
-        dx = [l for l in scene.splitlines() if l.startswith("dx = ")][0]
-        cfl = [l for l in scene.splitlines() if l.startswith("cfl = ")][0].split("=")[1].strip()
+        scene = tomllib.loads(f.attrs["scene"])            # the resolved scene: every key present
+        dx, cfl = scene["fluid"]["dx"], scene["run"]["cfl"]
+        period = scene["wavemaker"]["T"]                     # one peak per period in the per-wave statistic
         kind = f[f"frames/{sorted(f['frames'])[0]}/kind"][:]
-        absorption = [l for l in scene.splitlines() if l.startswith("absorption = ")][0].split("=")[1].strip()
+        absorption = str(scene["wavemaker"]["absorption"]).lower()
         face = [f["frames"][n]["x"][:][f["frames"][n]["kind"][:] == 2].max() for n in sorted(f["frames"])]
-        lines += [f"Spacing {dx.split('=')[1].strip()} m, CFL number {cfl}; particles: {np.sum(kind == 0)} fluid, "
+        lines += [f"Spacing {dx:g} m, CFL number {cfl:g}; particles: {np.sum(kind == 0)} fluid, "
                   f"{np.sum(kind == 1)} wall, {np.sum(kind == 2)} piston, {np.sum(kind == 3)} on the blocks. "
                   f"Active absorption: {absorption}; the paddle's last particle row moved between "
                   f"x = {min(face):.3f} and {max(face):.3f} m."
                   + (" This run is coarser than the paper's 0.01 m: the blocks are a few particles each, "
-                     "and the crown wall's top points see few particles." if float(dx.split("=")[1]) > 0.01 else ""), ""]
+                     "and the crown wall's top points see few particles." if dx > 0.01 else ""), ""]
         gauges = sorted(n for n in f["probes"] if f["probes"][n].attrs["kind"] == "elevation")
-        windows = np.arange(0.0, t_end - 2 * 1.2 + 1e-9, 2 * 1.2)
+        windows = np.arange(0.0, t_end - 2 * period + 1e-9, 2 * period)
         lines += ["## Wave gauges (mean level and range over two periods)", "",
                   "| window (s) | " + " | ".join(f"{n} mean / range (m)" for n in gauges) + " |",
                   "|---|" + "---|" * len(gauges)]
@@ -90,13 +90,13 @@ def report(h5, threads=None):
             cells = []
             for n in gauges:
                 t, v = f["probes"][n]["t"][:], f["probes"][n]["value"][:]
-                m = (t >= a) & (t < a + 2.4)
+                m = (t >= a) & (t < a + 2 * period)
                 cells.append(f"{np.nanmean(v[m]):+.3f} / {np.nanmax(v[m]) - np.nanmin(v[m]):.3f}")
-            lines.append(f"| {a:.1f}-{a + 2.4:.1f} | " + " | ".join(cells) + " |")
+            lines.append(f"| {a:.1f}-{a + 2 * period:.1f} | " + " | ".join(cells) + " |")
         first, last = (f["frames"][n] for n in (sorted(f["frames"])[0], sorted(f["frames"])[-1]))
         low = [np.sum((g["kind"][:] == 0) & (g["z"][:] < -0.3)) for g in (first, last)]
         rho = [g["rho"][:][g["kind"][:] == 0].mean() for g in (first, last)]
-        lines += ["", f"Target H = 0.14 m. Particle packing, the check on the mean level: the lowest 0.1 m of "
+        lines += ["", f"Target H = {scene['wavemaker']['H']:g} m. Particle packing, the check on the mean level: the lowest 0.1 m of "
                   f"the flume holds {low[1] / low[0]:.2f} times the fluid particles it started with while the "
                   f"mean density went from {rho[0]:.1f} to {rho[1]:.1f} kg/m³. A ratio well above 1 with the "
                   "density unchanged means the particles crowd together under the breaking waves and the mean "
@@ -114,8 +114,8 @@ def report(h5, threads=None):
                 ax.plot(t, p, lw=0.7, label=n)
                 late = t > 2.0
                 smooth = np.convolve(p, np.ones(SMOOTH) / SMOOTH, mode="same")
-                starts = np.arange(SETTLED, t[-1] - T_WAVE + 1e-9, T_WAVE)
-                per_wave = [smooth[(t >= a) & (t < a + T_WAVE)].max() for a in starts]
+                starts = np.arange(SETTLED, t[-1] - period + 1e-9, period)
+                per_wave = [smooth[(t >= a) & (t < a + period)].max() for a in starts]
                 rows.append((n, g.attrs["x"], g.attrs["z"], p[late].max(), smooth[late].max(),
                              np.median(per_wave) if per_wave else np.nan, p[late].min()))
             ax.legend(fontsize=7, ncol=7)
@@ -143,7 +143,7 @@ def report(h5, threads=None):
         lines += ["", "Aim: crown-wall peaks within 25 % of the measured ones (the paper's model overshoots by "
                   "20-25 %). Peaks are taken after t = 2 s (the start-up acoustics excluded); the 10 ms running "
                   "mean is closer to what a pressure cell records than single-step SPH spikes; the median over "
-                  f"the waves of each period's peak (windows of T = {T_WAVE:g} s from t = {SETTLED:g} s) says what "
+                  f"the waves of each period's peak (windows of T = {period:g} s from t = {SETTLED:g} s) says what "
                   "a typical wave gives, where the largest peak is one wave's.", ""]
         names = sorted(f["bodies"])
         fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
