@@ -78,7 +78,8 @@ def build_fluid(scene, path="<scene>", moving=()):
         correction=correction, alpha=f["alpha"], delta=f["delta"], gravity=run["gravity"],
         wall_alpha=f["wall_alpha"], layers=layers, cfl=run["cfl"], force_factor=run["force_factor"],
         reorder_every=f["reorder_every"], rho_band=(f["rho_min"], f["rho_max"]), blocks=blocks, walls=walls,
-        moving=list(moving) + pistons, damping=zones, shifting=f["shifting"], skin=f["skin"])
+        moving=list(moving) + pistons, damping=zones, shifting=f["shifting"], skin=f["skin"],
+        wall_rule=f["wall_rule"])
     for piston in pistons:
         piston.attach(solver)
     for n, block in enumerate(blocks):

@@ -56,6 +56,10 @@ SCHEMA = {
         "shifting": Key(float, 0.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017; fluid/shifting.py): "
                         "0 off, 1 their value; keeps the particles evenly spread under breaking waves", low=0.0),
         "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α (paper eq. 11)", positive=True),
+        "wall_rule": Key(str, "mean", "", "pressure of the wall particles: mean: the equation of state at α times "
+                         "the mean of their own and their fluid neighbours' density (paper eq. 11); extrapolated: the "
+                         "fluid's pressure interpolated to them plus the hydrostatic step (Adami et al. 2012)",
+                         ("mean", "extrapolated")),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),
         "skin": Key(float, 0.1, "2h", "Verlet skin of the neighbour table (rows hold pairs within (1 + skin)·2h; "

@@ -1,5 +1,6 @@
 """Post-processing of wave-gauge series (elevation probes): wave height and period by
-zero up-crossing, and the envelope (highest and lowest η) over a time window.
+zero up-crossing, the envelope (highest and lowest η) over a time window, the harmonic
+amplitudes of a regular wave, and where a standing wave's node lies.
 
 A gauge series is (t, η): the elevation probe's free-surface z, which is η where the
 still-water level is z = 0. Every function takes a window [t0, t1] (default: all of the
@@ -115,6 +116,32 @@ def read_gauges(path, swl=0.0):
             if g.attrs.get("kind") == "elevation":
                 out[name] = (g["t"][:], g["value"][:] - swl)
     return out
+
+
+def harmonics(t, eta, period, n=2, t0=None, t1=None):
+    """Least-squares fit η ≈ η̄ + Σ_m a_m cos(m ω t − φ_m), ω = 2π/period, m = 1..n, over
+    the window: (η̄, [a_1, ..., a_n]) in m. Near a standing wave's node a_1 grows with the
+    distance from it (a_1 ≈ H k |x − x_node| for the full standing wave of height 2H),
+    while a_2 is the second order that a node keeps."""
+    t, e = window(t, eta, t0, t1)
+    w = 2 * np.pi / period
+    cols = [np.ones_like(t)] + [f(m * w * t) for m in range(1, n + 1) for f in (np.cos, np.sin)]
+    c, *_ = np.linalg.lstsq(np.column_stack(cols), e, rcond=None)
+    return float(c[0]), np.hypot(c[1::2], c[2::2])
+
+
+def node_position(x, a1):
+    """Where the first-harmonic amplitude of gauges about a node is least: a parabola
+    fitted to a_1² = r² + s² (x − x_node)² over the gauges (at least three, on both sides
+    of the node); returns (x_node, r), r the a_1 left at the node (m)."""
+    x, a1 = np.asarray(x, float), np.asarray(a1, float)
+    if x.size < 3:
+        raise ValueError(f"node_position: need at least 3 gauges, got {x.size}")
+    q2, q1, q0 = np.polyfit(x, a1 ** 2, 2)
+    if q2 <= 0:
+        raise ValueError("node_position: a_1 has no minimum over these gauges (not about a node)")
+    xn = -q1 / (2 * q2)
+    return float(xn), float(np.sqrt(max(q0 - q1 * q1 / (4 * q2), 0.0)))
 
 
 def standing_wave_points(x_wall, wavelength, x_min):

@@ -1,11 +1,14 @@
 """Fixed wall particles (paper §1.3, eq. 10-11): they keep their position and velocity,
-take part in continuity with their fluid neighbours, and get their pressure from the
-equation of state at α times the mean of their own density and that of their fluid
-neighbours."""
+take part in continuity with their fluid neighbours, and get their pressure by one of two
+rules: ``mean`` (the paper's), the equation of state at α times the mean of their own
+density and that of their fluid neighbours; ``extrapolated`` (Adami, Hu & Adams 2012),
+the fluid's pressure interpolated to the wall particle plus the hydrostatic step to it."""
 from numba import njit, prange
 
 from .eos import tait_pressure
+from .kernels import KERNELS
 from .particles import FLUID
+from .specialise import specialise
 
 
 @njit(cache=True, parallel=True)
@@ -28,3 +31,34 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
             p[k] = tait_pressure(alpha * 0.5 * (rho[k] + total / count), rho0, b)
         else:
             p[k] = tait_pressure(rho[k], rho0, b)
+
+
+def extrapolated_template(x, z, rho, kind, nbr, nn, p, h, g):
+    """p_k = Σ_i W_ki (p_i + ρ_i g (z_i − z_k)) / Σ_i W_ki over the fluid neighbours i of k
+    (Adami, Hu & Adams 2012, eq. 27, with the wall's own acceleration left out: a piston's
+    is under a tenth of g). A boundary particle with no fluid neighbour keeps p(ρ_k)
+    (set beforehand by ``wall_pressure``). Part: ``kernel``."""
+    for k in prange(rho.size):
+        if kind[k] == FLUID:
+            continue
+        wsum = 0.0
+        psum = 0.0
+        for s in range(nn[k]):
+            j = nbr[k, s]
+            if kind[j] != FLUID:
+                continue
+            wkj, f = kernel(((x[j] - x[k]) ** 2 + (z[j] - z[k]) ** 2) ** 0.5, h)
+            wsum += wkj
+            psum += wkj * (p[j] + rho[j] * g * (z[j] - z[k]))
+        if wsum > 0.0:
+            p[k] = psum / wsum
+
+
+_BUILT = {}
+
+
+def extrapolated_pressure(kernel: str):
+    """``extrapolated_template`` specialised for the solver's smoothing kernel."""
+    if kernel not in _BUILT:
+        _BUILT[kernel] = specialise(extrapolated_template, kernel, kernel=KERNELS[kernel])
+    return _BUILT[kernel]

@@ -36,9 +36,11 @@ class FluidSolver:
 
     def __init__(self, *, dx, rho0, c0, c0_factor, depth, h_factor, kernel, scheme, beta_min, correction,
                  alpha, delta, gravity, wall_alpha, layers, cfl, force_factor, reorder_every,
-                 rho_band, blocks, walls, moving=(), damping=(), domain=None, shifting=0.0, skin=0.0):
+                 rho_band, blocks, walls, moving=(), damping=(), domain=None, shifting=0.0, skin=0.0,
+                 wall_rule="mean"):
         self.dx, self.h, self.kernel, self.scheme, self.correction = dx, h_factor * dx, kernel, scheme, correction
         self.rho0, self.g, self.wall_alpha = rho0, gravity, wall_alpha
+        self._extrapolate = boundary.extrapolated_pressure(kernel) if wall_rule == "extrapolated" else None
         self.cfl, self.force_factor, self.reorder_every = cfl, force_factor, reorder_every
         self.blocks, self.walls, self.moving, self.damping = blocks, walls, list(moving), list(damping)
         self.depth = depth if depth else max(b.z1 - b.z0 for b in blocks)
@@ -159,6 +161,8 @@ class FluidSolver:
         eos.update_fluid_pressure(P.rho, P.kind, P.p, self.rho0, self.b)
         boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b, self.wall_alpha,
                                s.support)
+        if self._extrapolate is not None:
+            self._extrapolate(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.h, self.g)
 
     def _evaluate_rates(self):
         P, s = self.particles, self.search

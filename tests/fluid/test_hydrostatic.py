@@ -54,3 +54,17 @@ def test_pressure_probe_on_a_wall_face_and_above_the_water():
     z_dry = H + 1.5 * f.h
     assert Probe("dry", "pressure", 0.5, z_dry).sample(f) == 0.0
     assert Probe("any", "pressure", 0.5, z_dry, wet_min=0.0).sample(f) > 0.0
+
+
+def test_extrapolated_wall_pressure_continues_the_hydrostatic_column():
+    """fluid.wall_rule = "extrapolated" (Adami et al. 2012, eq. 27): a wall particle's
+    pressure is the fluid's, interpolated to it, plus ρ g times the drop to it; in the tank
+    at rest every floor particle under the water reads ρ0 g (H − z) within 0.5 % (the paper's
+    mean-density rule reads about 2 % low there: it has no hydrostatic step)."""
+    scene = load_scene(CASE, ["fluid.wall_rule=extrapolated"])
+    sim = Simulation(scene, CASE)
+    P = sim.fluid.particles
+    H, g, rho0 = 0.5, scene["run"]["gravity"], scene["fluid"]["rho0"]
+    floor = (P.kind != 0) & (P.z < 0.0) & (P.x > 0.1) & (P.x < 0.9) & (P.z > -2 * sim.fluid.h)
+    assert floor.sum() > 50
+    assert np.allclose(P.p[floor], rho0 * g * (H - P.z[floor]), rtol=0.005)

@@ -16,7 +16,7 @@ import pytest
 from coupling.flume import D, H, T, flume, return_time, standing_flume
 from coupling.runner import Simulation
 from coupling.scene import load_scene
-from coupling.waves import analyse, heights_in_windows
+from coupling.waves import analyse, harmonics, heights_in_windows, node_position
 from fluid.particles import FLUID
 from fluid.wavemaker import LinearWave
 
@@ -139,6 +139,25 @@ def test_standing_wave_envelope_at_antinode_and_node(absorbing):
     node = analyse(*series["node"], t_end - 6 * T, t_end)
     assert anti.range == pytest.approx(2 * H, rel=0.15), anti.range / H
     assert node.range < 0.35 * H, node.range / H
+
+
+def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):
+    """With the wall pressure extrapolated from the fluid (fluid.wall_rule = "extrapolated",
+    fluid/boundary.py) the node nearest the wall, fitted to the first-harmonic amplitude of
+    seven gauges 2 dx apart about 3L/4 over the last 6 periods, is within 0.75 dx (1 % of
+    L) of L/4 from the wall, as in linear theory; the a_1 left there is under 0.1 H.
+    Measured: +0.49 dx; with the paper's mean-density rule (eq. 11) -0.82 dx, toward the
+    paddle, and -1.5 dx in the paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
+    gauges = {f"n{k}": 0.75 * L + 2 * k * DX for k in range(-3, 4)}
+    periods = RETURN / T + 10
+    path = flume(tmp_path, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T, gauges=gauges, end="wall",
+                 fluid={"wall_rule": '"extrapolated"'})
+    series, _, gap, _, dx = run_flume(path)
+    a1 = [harmonics(*series[name], T, 2, (periods - 6) * T)[1][0] for name in gauges]
+    x_node, rest = node_position(list(gauges.values()), a1)
+    assert abs(x_node - 0.75 * L) < 0.75 * dx, (x_node - 0.75 * L) / dx
+    assert rest < 0.1 * H, rest / H
+    check_paddle(gap, dx)
 
 
 @pytest.mark.slow

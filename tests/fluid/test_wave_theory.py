@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from coupling.scene import SceneError, load_scene, validate
-from coupling.waves import analyse, standing_wave_points, wave_height, wave_period
+from coupling.waves import analyse, harmonics, node_position, standing_wave_points, wave_height, wave_period
 from fluid.particles import FLUID, PISTON, Particles
 from fluid.sponge import Sponge
 from fluid.wavemaker import LinearWave, Piston, piston_transfer, ramp, wave_number
@@ -184,6 +184,29 @@ def test_gauge_statistics_on_a_synthetic_series():
     anti, nodes = standing_wave_points(9.0, 2.8265, 1.0)
     assert np.allclose(anti, [9.0, 7.587, 6.174, 4.760, 3.347, 1.934], atol=1e-3)
     assert np.allclose(nodes, [8.293, 6.880, 5.467, 4.054, 2.640, 1.227], atol=1e-3)
+
+
+def test_harmonics_and_node_position_on_a_synthetic_standing_wave():
+    """A partial standing wave, η = a[cos k(xw − x) cos ωt + r sin k(xw − x) sin ωt]
+    + b cos 2ωt + mean: the fit returns the mean, a_1 and b exactly; from a_1 at gauges
+    about the node x_n = xw − L/4 the parabola finds x_n within 1 mm (the exact a_1 is not
+    a parabola in a_1², so this is a fit's error) and r a there."""
+    t = np.arange(0.0, 30.0, 0.01)
+    w, k, a, r, b, xw = 2 * math.pi / 1.5, 2 * math.pi / 2.8265, 0.08, 0.02, 0.008, 9.0
+    xs = 8.293 + np.arange(-4, 5) * 0.02
+    a1 = []
+    for x in xs:
+        eta = a * (math.cos(k * (xw - x)) * np.cos(w * t) + r * math.sin(k * (xw - x)) * np.sin(w * t))
+        mean, amps = harmonics(t, eta + b * np.cos(2 * w * t) + 0.002, 1.5, 3, 6.0, 30.0)
+        assert mean == pytest.approx(0.002, abs=1e-9)
+        assert amps[0] == pytest.approx(a * math.hypot(math.cos(k * (xw - x)), r * math.sin(k * (xw - x))), abs=1e-9)
+        assert amps[1] == pytest.approx(b, abs=1e-9) and amps[2] == pytest.approx(0.0, abs=1e-9)
+        a1.append(amps[0])
+    x_node, rest = node_position(xs, a1)
+    assert x_node == pytest.approx(xw - 2.8265 / 4, abs=1e-3)
+    assert rest == pytest.approx(r * a, rel=0.05)
+    with pytest.raises(ValueError, match="no minimum"):
+        node_position(xs, 0.1 - 10 * (xs - 8.293) ** 2)  # an antinode's a_1
 
 
 FLUME = """
