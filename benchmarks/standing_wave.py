@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from coupling.runner import run as run_scene  # noqa: E402
 from coupling.scene import load_scene, validate  # noqa: E402
-from coupling.waves import analyse, read_gauges  # noqa: E402
+from coupling.waves import analyse, harmonics, read_gauges  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
 CASE = ROOT / "cases" / "standing_wave.toml"
@@ -95,10 +95,10 @@ def main(argv=None):
         lin = theory(x, wave, x_wall)
         node = lin < 0.5 * wave.H
         target = NODE_RANGE if node else lin
-        rows.append((name, x, s, target, node))
+        rows.append((name, x, s, target, node, harmonics(t, eta, wm["T"], 2, t0, t1)[1]))
 
     fig, axes = plt.subplots(len(rows), 1, figsize=(8, 1.7 * len(rows)), sharex=True)
-    for ax, (name, x, s, target, node) in zip(axes, rows):
+    for ax, (name, x, s, target, node, _) in zip(axes, rows):
         t, eta = gauges[name]
         ax.plot(t, eta, lw=0.8, color="C0")
         ax.axhline(0, color="k", lw=0.4)
@@ -118,7 +118,8 @@ def main(argv=None):
     fig.savefig(png, dpi=110, bbox_inches="tight")
 
     scheme = (f"{f['scheme']}" + (f" (beta_min {f['beta_min']:g})" if f["scheme"] == "riemann" else "")
-              + f", correction {f['correction']}, {f['kernel']} kernel, h = {f['h_factor']:g} dx")
+              + f", correction {f['correction']}, {f['kernel']} kernel, h = {f['h_factor']:g} dx, "
+              f"wall pressure {f['wall_rule']}")
     lines = ["# Standing wave in the paper's flume (§5, Fig. 5)", "",
              f"`benchmarks/standing_wave.py{(' ' + ' '.join(argv or sys.argv[1:])) if (argv or sys.argv[1:]) else ''}`, "
              f"{datetime.date.today()}, {threads or 'unrecorded'} numba thread(s) on a {os.cpu_count()}-core machine "
@@ -132,14 +133,15 @@ def main(argv=None):
              f"Envelope over {t0:g} s ≤ t ≤ {t1:g} s (after the wave reflected at the wall has come back past the "
              "gauges): highest and lowest η and their range, against the linear standing wave "
              "2H |cos k(x_wall − x)| at an antinode and the second-order range of about 0.016 m at a node "
-             "(targets.md §1).", "",
+             "(targets.md §1); a₁, a₂: amplitudes of η at ω and 2ω (least squares over the window; at a node "
+             "a₂ is the second order, about 0.008 m, and a₁ grows as H k per metre off the node).", "",
              "| gauge | x (m) | η max (m) | η min (m) | range (m) | theory (m) | range / theory | range / H | "
-             "zero-crossing H (m) | T (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    for name, x, s, target, node in sorted(rows, key=lambda r: r[1]):
+             "a₁ (m) | a₂ (m) | zero-crossing H (m) | T (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, x, s, target, node, amps in sorted(rows, key=lambda r: r[1]):
         lines.append(f"| {name} | {x:g} | {s.eta_max:.4f} | {s.eta_min:.4f} | {s.range:.4f} | "
                      f"{target:.4f}{' (node)' if node else ''} | {s.range / target:.2f} | {s.range / wave.H:.2f} | "
-                     f"{s.H:.4f} | {s.T:.3f} |")
+                     f"{amps[0]:.4f} | {amps[1]:.4f} | {s.H:.4f} | {s.T:.3f} |")
     lines += ["", "Aim (issue 5): antinodes within 5 % of 2H, nodes under 0.25 H.", ""]
     (out / "standing_wave.md").write_text("\n".join(lines))
     print("\n".join(lines))
