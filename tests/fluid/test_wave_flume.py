@@ -146,7 +146,7 @@ def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):
     fluid/boundary.py) the node nearest the wall, fitted to the first-harmonic amplitude of
     seven gauges 2 dx apart about 3L/4 over the last 6 periods, is within 0.75 dx (1 % of
     L) of L/4 from the wall, as in linear theory; the a_1 left there is under 0.1 H.
-    Measured: +0.49 dx; with the paper's mean-density rule (eq. 11) -0.82 dx, toward the
+    Measured: +0.45 dx; with the paper's mean-density rule (eq. 11) -0.82 dx, toward the
     paddle, and -1.5 dx in the paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
     gauges = {f"n{k}": 0.75 * L + 2 * k * DX for k in range(-3, 4)}
     periods = RETURN / T + 10
