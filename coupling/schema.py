@@ -59,7 +59,7 @@ SCHEMA = {
         "wall_rule": Key(str, "mean", "", "pressure of the wall particles: mean: the equation of state at α times "
                          "the mean of their own and their fluid neighbours' density (paper eq. 11); extrapolated: the "
                          "fluid's pressure interpolated to them plus the hydrostatic step, not below 0 (Adami et al. 2012; "
-                         "under evaluation, docs/fluid.md)",
+                         "experimental: it let water through walls in two runs, docs/fluid.md)",
                          ("mean", "extrapolated")),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),
