@@ -33,13 +33,13 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
             p[k] = tait_pressure(rho[k], rho0, b)
 
 
-def extrapolated_template(x, z, rho, kind, nbr, nn, p, h, g):
+def extrapolated_template(x, z, rho, kind, nbr, nn, p, h, g, rho0, b):
     """p_k = max(Σ_i W_ki (p_i + ρ_i g (z_i − z_k)) / Σ_i W_ki, 0) over the fluid neighbours
     i of k (Adami, Hu & Adams 2012, eq. 27, with the wall's own acceleration left out: a
     piston's is under a tenth of g). Not below zero: a wall pushes, never pulls; unclamped,
     the wall above a run-up reads tension and drew water into itself (standing wave at
-    dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour keeps p(ρ_k)
-    (set beforehand by ``wall_pressure``). Part: ``kernel``."""
+    dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour takes p(ρ_k), as
+    in ``wall_pressure``, which this replaces. Part: ``kernel``."""
     for k in prange(rho.size):
         if kind[k] == FLUID:
             continue
@@ -54,6 +54,8 @@ def extrapolated_template(x, z, rho, kind, nbr, nn, p, h, g):
             psum += wkj * (p[j] + rho[j] * g * (z[j] - z[k]))
         if wsum > 0.0:
             p[k] = max(psum / wsum, 0.0)
+        else:
+            p[k] = tait_pressure(rho[k], rho0, b)
 
 
 _BUILT = {}

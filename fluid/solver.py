@@ -159,10 +159,11 @@ class FluidSolver:
     def _refresh_pressure(self):
         P, s = self.particles, self.search
         eos.update_fluid_pressure(P.rho, P.kind, P.p, self.rho0, self.b)
-        boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b, self.wall_alpha,
-                               s.support)
-        if self._extrapolate is not None:
-            self._extrapolate(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.h, self.g)
+        if self._extrapolate is None:
+            boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b, self.wall_alpha,
+                                   s.support)
+        else:
+            self._extrapolate(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.h, self.g, self.rho0, self.b)
 
     def _evaluate_rates(self):
         P, s = self.particles, self.search
