@@ -15,7 +15,7 @@ from .rates import H, SCHEMES
 from .specialise import specialise
 
 
-def body_force_template(x, z, u, w, rho, p, m, kind, nbr, nn, prm, fx, fz):
+def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, fz):
     """fx, fz: the fluid's force on every BODY particle (0 for the others), N per metre.
     Parts: ``kernel``, ``pair_wall``."""
     h = prm[H]
@@ -33,7 +33,7 @@ def body_force_template(x, z, u, w, rho, p, m, kind, nbr, nn, prm, fx, fz):
                 wik, f = kernel(r, h)
                 if f == 0.0:
                     continue
-                sik, vx, vz = pair_wall(i, k, dx, dz, r, z, u, w, rho, p, m, prm)
+                sik, vx, vz = pair_wall(i, k, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
                 sx -= m[i] * sik * f * dx
                 sz -= m[i] * sik * f * dz
         fx[k] = sx

@@ -33,29 +33,52 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
             p[k] = tait_pressure(rho[k], rho0, b)
 
 
-def extrapolated_template(x, z, rho, kind, nbr, nn, p, h, g, rho0, b):
+# A wall particle has a normal where the gradient of its wall's particle volume is at least
+# this fraction of 1/h (about a quarter of what the first row of a flat wall reads): none
+# deep inside a wall, where the sum cancels.
+NORMAL_MIN = 0.1
+
+
+def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b):
     """p_k = max(Σ_i W_ki (p_i + ρ_i g (z_i − z_k)) / Σ_i W_ki, 0) over the fluid neighbours
     i of k (Adami, Hu & Adams 2012, eq. 27, with the wall's own acceleration left out: a
     piston's is under a tenth of g). Not below zero: a wall pushes, never pulls; unclamped,
     the wall above a run-up reads tension and drew water into itself (standing wave at
     dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour takes p(ρ_k), as
-    in ``wall_pressure``, which this replaces. Part: ``kernel``."""
+    in ``wall_pressure``, which this replaces.
+    Also the wall's normal toward the fluid, n_k = −Σ_j V_j ∇_k W_kj / |…| over the
+    boundary neighbours j (away from the wall's mass; zero where |…| < NORMAL_MIN/h), for
+    the wall pair's Riemann term (rates.wall_pair). Part: ``kernel``."""
     for k in prange(rho.size):
         if kind[k] == FLUID:
             continue
         wsum = 0.0
         psum = 0.0
+        gx = 0.0
+        gz = 0.0
         for s in range(nn[k]):
             j = nbr[k, s]
-            if kind[j] != FLUID:
-                continue
-            wkj, f = kernel(((x[j] - x[k]) ** 2 + (z[j] - z[k]) ** 2) ** 0.5, h)
-            wsum += wkj
-            psum += wkj * (p[j] + rho[j] * g * (z[j] - z[k]))
+            dx = x[k] - x[j]
+            dz = z[k] - z[j]
+            wkj, f = kernel((dx * dx + dz * dz) ** 0.5, h)
+            if kind[j] == FLUID:
+                wsum += wkj
+                psum += wkj * (p[j] + rho[j] * g * (z[j] - z[k]))
+            else:
+                vf = f * m[j] / rho[j]
+                gx -= vf * dx
+                gz -= vf * dz
         if wsum > 0.0:
             p[k] = max(psum / wsum, 0.0)
         else:
             p[k] = tait_pressure(rho[k], rho0, b)
+        norm = (gx * gx + gz * gz) ** 0.5
+        if norm * h > NORMAL_MIN:
+            nx[k] = gx / norm
+            nz[k] = gz / norm
+        else:
+            nx[k] = 0.0
+            nz[k] = 0.0
 
 
 _BUILT = {}

@@ -11,7 +11,9 @@ KIND_NAMES = {FLUID: "fluid", WALL: "wall", PISTON: "piston", BODY: "body"}
 class Particles:
     """Positions (m), velocities (m/s), density (kg/m³), pressure (Pa), mass (kg per metre
     of width), kind (FLUID, WALL, PISTON, BODY), owning moving boundary (-1 for none) and
-    the position in that boundary's own frame (xr, zr; for fixed particles, the start)."""
+    the position in that boundary's own frame (xr, zr; for fixed particles, the start), and
+    for a boundary particle the unit normal of its wall toward the fluid (nx, nz; zero where
+    the wall rule does not use it, see boundary.py)."""
 
     x: np.ndarray
     z: np.ndarray
@@ -24,6 +26,8 @@ class Particles:
     body: np.ndarray
     xr: np.ndarray
     zr: np.ndarray
+    nx: np.ndarray
+    nz: np.ndarray
 
     @classmethod
     def build(cls, x, z, rho, m, kind, body=None, xr=None, zr=None):
@@ -40,6 +44,8 @@ class Particles:
             body=np.full(n, -1, np.int32) if body is None else np.ascontiguousarray(body, np.int32),
             xr=np.array(x, dtype=np.float64) if xr is None else np.ascontiguousarray(xr, dtype=np.float64),
             zr=np.array(z, dtype=np.float64) if zr is None else np.ascontiguousarray(zr, dtype=np.float64),
+            nx=np.zeros(n),
+            nz=np.zeros(n),
         )
 
     @property

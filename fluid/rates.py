@@ -22,12 +22,12 @@ from .particles import BODY, FLUID
 from .specialise import specialise
 
 # Layout of the parameter vector handed to the kernels (filled by ``parameters``).
-H, C0, RHO0, G, B, ALPHA, DELTA, DET_LO, DET_HI, BETA_MIN = range(10)
-N_PARAMS = 10
+H, C0, RHO0, G, B, ALPHA, DELTA, DET_LO, DET_HI, BETA_MIN, WALL_RIEMANN = range(11)
+N_PARAMS = 11
 
 
 @njit(cache=True, inline="always")
-def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm):
+def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Riemann solver in the pair (paper eq. 8-9, after Gao, Ren et al. 2012 and Zhang,
     Hu & Adams 2017; methods.md). With e = (x_j − x_i)/r, U_L = u_i·e, U_R = u_j·e:
     P* = (p_i + p_j)/2 + ½ ρ̄ β (U_L − U_R), U* = (U_L + U_R)/2 + ½ Δp/(ρ̄ c̄),
@@ -55,25 +55,37 @@ def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm):
 
 
 @njit(cache=True, inline="always")
-def wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm):
+def wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Fluid-wall pair of the Riemann scheme, paper eq. 10: momentum
-    −m_k (p_i/ρ_i² + p_k/ρ_k²) ∇W, continuity ρ_i V_k u_ik·∇W. No Riemann dissipation
-    against a wall: along an oblique pair it would act on the tangential velocity and
-    brake the flow like friction."""
+    −m_k (p_i/ρ_i² + p_k/ρ_k²) ∇W, continuity ρ_i V_k u_ik·∇W.
+    With prm[WALL_RIEMANN] (the extrapolated wall rule) the Riemann problem against the
+    wall is added along its normal n_k, the wall side mirroring the fluid's (Zhang, Hu &
+    Adams 2017): a particle in front of the wall ((x_i − x_k)·n_k > 0) approaching it at
+    v = −u_ik·n_k > 0 has U_L − U_R = 2v and P* gains ½ ρ_i β (2v) with the acoustic
+    β = c0: momentum −2 V_k c0 v ∇W. The extrapolated pressure alone is a smooth mean of
+    the water's and does not stop water from sinking into a floor (dam break at dx =
+    0.02 m: through it within 0.6 s); the low-dissipation β = min(6v, c0) still let a
+    slowly sinking layer through (0.74 s), a signed term (pulling on separation) drew
+    water in (1.77 s). Only the normal approach is resisted: along the pair direction the
+    term would act on the tangential velocity and brake the flow like friction."""
     inv_j = 1.0 / rho[j]
     vj = m[j] * inv_j
     k = rho[i] * vj
     s = -(m[j] * (p[i] * (1.0 / (rho[i] * rho[i]))) + vj * p[j] * inv_j)
+    if prm[WALL_RIEMANN] > 0.0 and dx * nx[j] + dz * nz[j] > 0.0:
+        v = (u[j] - u[i]) * nx[j] + (w[j] - w[i]) * nz[j]
+        if v > 0.0:
+            s -= 2.0 * vj * prm[C0] * v
     return s, k * (u[i] - u[j]), k * (w[i] - w[j])
 
 
 @njit(cache=True, inline="always")
-def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm):
+def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Standard WCSPH (paper eq. 6-7) with Monaghan's artificial viscosity:
     momentum −m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W, Π_ij = −α c0 μ_ij/ρ̄ for approaching
     pairs, μ_ij = h u_ij·x_ij/(r² + 0.01h²); continuity ρ_i V_j u_ij·∇W: ``wall_pair``'s
     terms plus Π_ij."""
-    s, vx, vz = wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm)
+    s, vx, vz = wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
     vr = (u[i] - u[j]) * dx + (w[i] - w[j]) * dz
     if vr < 0.0:
         h = prm[H]
@@ -82,12 +94,12 @@ def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm):
 
 
 @njit(cache=True, inline="always")
-def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm):
+def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """``classic_pair`` plus δ-SPH density diffusion (Molteni & Colagrossi 2009) between
     fluid particles, δ h c0 V_j ψ_ij·∇W with ψ_ij = 2(ρ_j − ρ_i − ρ^H_ji)(x_j − x_i)/r²; the
     hydrostatic part ρ^H_ji = ρ0 g (z_i − z_j)/c0² (linearised Tait) is taken out so that
     a column at rest stays at rest."""
-    s, vx, vz = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, prm)
+    s, vx, vz = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
     rh = (prm[RHO0] * prm[G] * (1.0 / (prm[C0] * prm[C0]))) * (z[i] - z[j])
     d = (2.0 * prm[DELTA] * prm[H] * prm[C0]) * (m[j] * (1.0 / rho[j])) * (rho[j] - rho[i] - rh) / (r * r)
     return s, vx - d * dx, vz - d * dz
@@ -122,7 +134,7 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
             ixx * sxx + ixz * szx + izx * sxz + izz * szz)
 
 
-def rates_template(x, z, u, w, rho, p, m, kind, nbr, nn, prm, drho, ax, az, abx, abz):
+def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, az, abx, abz):
     """dρ/dt for every particle and the acceleration of every fluid particle; (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
     coupler's force balance compares with the force on the bodies).
@@ -164,11 +176,11 @@ def rates_template(x, z, u, w, rho, p, m, kind, nbr, nn, prm, drho, ax, az, abx,
             gx = f * dx
             gz = f * dz
             if fluid_i and fluid_j:
-                s, vx, vz = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, prm)
+                s, vx, vz = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
                 axx += s * gx
                 azz += s * gz
             else:
-                s, vx, vz = pair_wall(i, j, dx, dz, r, z, u, w, rho, p, m, prm)
+                s, vx, vz = pair_wall(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
                 bxx += s * gx
                 bzz += s * gz
                 if kind[j] == BODY:

@@ -34,7 +34,31 @@ def wall_pressure(rho, kind, x, z, h, rho0, b, alpha):
     return p
 
 
-def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern):
+def extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern):
+    """Adami et al. 2012 eq. 27, clamped at 0: p_k = max(Σ W (p_i + ρ_i g (z_i − z_k)) / Σ W, 0)
+    over fluid within 2h, else p(ρ_k); normal n_k = −Σ_j V_j ∇_k W_kj over the other
+    boundary particles within 2h, unit where |n_k| h > 0.1, else zero."""
+    p = tait(rho, rho0, b)
+    nx, nz = np.zeros(rho.size), np.zeros(rho.size)
+    fluid = kind == 0
+    for k in np.flatnonzero(~fluid):
+        r = np.hypot(x - x[k], z - z[k])
+        near = fluid & (r < 2 * h)
+        if near.any():
+            wk = kern(r[near], h)[0]
+            p[k] = max((wk * (p[near] + rho[near] * g * (z[near] - z[k]))).sum() / wk.sum(), 0.0)
+        solid = ~fluid & (r < 2 * h) & (r > 0)
+        dwdr = kern(r[solid], h)[1]
+        n = -(m[solid] / rho[solid] * dwdr / r[solid] * np.array([x[k] - x[solid], z[k] - z[solid]])).sum(1)
+        if np.hypot(*n) * h > 0.1:
+            nx[k], nz[k] = n / np.hypot(*n)
+    return p, nx, nz
+
+
+def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,
+          normals=None):
+    """``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
+    extrapolated rule, −2 V_k c0 v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0."""
     n = x.size
     drho, ax, az, abx, abz = (np.zeros(n) for _ in range(5))
     for i in range(n):
@@ -72,6 +96,10 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
                 rh = rho0 * g * (z[i] - z[j]) / c0**2
                 psi = 2 * (rho[j] - rho[i] - rh) / r**2 * -np.array([dx[j], dz[j]])
                 cont = cont + np.where(both, delta * h * c0 * vol * psi, 0.0)
+        if normals is not None and kind[i] == 0:
+            side = dx[j] * normals[0][j] + dz[j] * normals[1][j]
+            v = -(uij * np.array([normals[0][j], normals[1][j]])).sum(0)
+            mom = mom - np.where((kind[j] != 0) & (side > 0) & (v > 0), 2 * vol * c0 * v, 0.0)
         fluid_j = kind[j] == 0
         A = (np.where(fluid_j, mom, 0.0) * grad).sum(1)
         Bw = (np.where(fluid_j, 0.0, mom) * grad).sum(1)

@@ -20,13 +20,15 @@ def test_kernel_integrates_to_one_and_its_gradient_is_dW_dr(kernel):
     assert np.allclose(f[100:-100] * r[100:-100], dwdr[100:-100], rtol=1e-4, atol=1e-3 * abs(dwdr).max())
 
 
-def _layout(seed, n=60, walls=15):
+def _layout(seed, n=60, walls=15, rows=1):
+    """n water particles at random over ``rows`` rows of ``walls`` boundary particles (the
+    last half of each row a body's)."""
     rng = np.random.default_rng(seed)
     dx = 0.01
-    x = np.concatenate([rng.uniform(0, 0.08, n), np.linspace(0, 0.08, walls)])
-    z = np.concatenate([rng.uniform(0.006, 0.06, n), np.zeros(walls)])
-    kind = np.concatenate([np.zeros(n, np.int8), np.ones(walls, np.int8)])
-    kind[-walls // 2:] = 3                                   # half the boundary belongs to a body
+    x = np.concatenate([rng.uniform(0, 0.08, n)] + [np.linspace(0, 0.08, walls)] * rows)
+    z = np.concatenate([rng.uniform(0.006, 0.06, n)] + [np.full(walls, -dx * r) for r in range(rows)])
+    kind = np.concatenate([np.zeros(n, np.int8)] + [np.r_[np.ones(walls - walls // 2), np.full(walls // 2, 3)]
+                                                    .astype(np.int8)] * rows)
     u = np.where(kind == 0, rng.normal(0, 0.3, x.size), 0.0)
     w = np.where(kind == 0, rng.normal(0, 0.3, x.size), 0.0)
     rho = 1000 * (1 + rng.uniform(-0.01, 0.02, x.size))
@@ -79,33 +81,50 @@ def test_skin_keeps_the_table_until_a_particle_has_moved_half_of_it():
     assert s.builds == 2
 
 
-CASES = [("riemann", 0.2, "cspm", "cubic"), ("riemann", 0.0, "none", "cubic"),
-         ("riemann", 1.0, "none", "wendland"), ("classic", 0.2, "none", "cubic"),
-         ("classic", 0.2, "cspm", "wendland")]
+CASES = [("riemann", 0.2, "cspm", "cubic", "mean"), ("riemann", 0.0, "none", "cubic", "mean"),
+         ("riemann", 1.0, "none", "wendland", "mean"), ("classic", 0.2, "none", "cubic", "mean"),
+         ("classic", 0.2, "cspm", "wendland", "mean"), ("riemann", 0.0, "none", "wendland", "extrapolated"),
+         ("classic", 0.2, "none", "cubic", "extrapolated")]
 
 
-@pytest.mark.parametrize("scheme,beta_min,correction,kernel", CASES)
-def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel):
-    x, z, u, w, rho, m, kind, dx = _layout(7)
+@pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule", CASES)
+def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule):
+    """Wall pressure (and, for the extrapolated rule, the walls' normals) and the rates of
+    every particle as their O(N²) twins give them, to round-off."""
+    extrapolated = wall_rule == "extrapolated"
+    x, z, u, w, rho, m, kind, dx = _layout(7, rows=3 if extrapolated else 1)
     h, c0, rho0, g, alpha, delta = 1.3 * dx, 20.0, 1000.0, 9.81, 0.05, 0.1
     b = eos.tait_b(rho0, c0)
     s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)   # a skin: rows reach past 2h
     s.update(x, z, kind)
-    p = np.zeros(x.size)
+    p, nx, nz = np.zeros(x.size), np.zeros(x.size), np.zeros(x.size)
     eos.update_fluid_pressure(rho, kind, p, rho0, b)
-    boundary.wall_pressure(x, z, rho, kind, s.nbr, s.nn, p, rho0, b, 1.0002, s.support)
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
-    p_ref = np.where(kind == 0, reference.tait(rho, rho0, b),
-                     reference.wall_pressure(rho, kind, x, z, h, rho0, b, 1.0002))
+    normals = None
+    if extrapolated:
+        boundary.extrapolated_pressure(kernel)(x, z, rho, m, kind, s.nbr, s.nn, p, nx, nz, h, g, rho0, b)
+        p_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern)
+        wet = np.array([kind[k] != 0 and (kind[s.nbr[k, :s.nn[k]]] == 0).any() for k in range(x.size)])
+        np.testing.assert_allclose(nx[wet], nx_ref[wet], atol=1e-12)
+        np.testing.assert_allclose(nz[wet], nz_ref[wet], atol=1e-12)
+        top = wet & (z == 0) & (x > 0.02) & (x < 0.06)             # away from the row's ends (corners)
+        assert top.sum() >= 5 and np.all(nz[top] > 0.99)           # the top row's normal points at the water
+        assert np.any(nz[wet & (z < -1.5 * dx)] < -0.9)           # the bottom row's away from it
+        normals = (nx_ref, nz_ref)
+    else:
+        boundary.wall_pressure(x, z, rho, kind, s.nbr, s.nn, p, rho0, b, 1.0002, s.support)
+        p_ref = np.where(kind == 0, reference.tait(rho, rho0, b),
+                         reference.wall_pressure(rho, kind, x, z, h, rho0, b, 1.0002))
     np.testing.assert_allclose(p, p_ref, rtol=1e-12, atol=1e-9)
     prm = np.zeros(rates.N_PARAMS)
     prm[[rates.H, rates.C0, rates.RHO0, rates.G, rates.B, rates.ALPHA, rates.DELTA, rates.DET_LO,
-         rates.DET_HI, rates.BETA_MIN]] = [h, c0, rho0, g, b, alpha, delta, 0.3, 0.6, beta_min]
+         rates.DET_HI, rates.BETA_MIN, rates.WALL_RIEMANN]] = [h, c0, rho0, g, b, alpha, delta, 0.3, 0.6, beta_min,
+                                                              float(extrapolated)]
     drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
-    rates.build_rates(scheme, correction, kernel)(x, z, u, w, rho, p, m, kind, s.nbr, s.nn, prm, drho, ax, az,
-                                                  abx, abz)
+    rates.build_rates(scheme, correction, kernel)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, drho, ax,
+                                                  az, abx, abz)
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
-                          correction == "cspm", kern)
+                          correction == "cspm", kern, normals)
     assert np.abs(ref[3]).max() > 0                           # the layout has fluid-body pairs
     for fast, slow in zip((drho, ax, az, abx, abz), ref):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
