@@ -53,7 +53,8 @@ class FluidSolver:
         self.prm = np.zeros(rates.N_PARAMS)
         self.prm[[rates.H, rates.C0, rates.RHO0, rates.G, rates.B, rates.ALPHA, rates.DELTA,
                   rates.DET_LO, rates.DET_HI, rates.BETA_MIN, rates.WALL_RIEMANN]] = [
-            self.h, self.c0, rho0, gravity, self.b, alpha, delta, 0.3, 0.6, beta_min, float(wall_rule == "extrapolated")]
+            self.h, self.c0, rho0, gravity, self.b, alpha, delta, 0.3, 0.6, beta_min,
+            float(self._extrapolate is not None)]
         self._rates = rates.build_rates(scheme, correction, kernel)
         self._body_forces = build_body_forces(scheme, kernel) if self.moving else None
         n = self.particles.n
@@ -163,12 +164,13 @@ class FluidSolver:
             boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b, self.wall_alpha,
                                    s.support)
         else:
-            self._extrapolate(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.h, self.g, self.rho0, self.b)
+            self._extrapolate(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.h, self.g, self.rho0,
+                              self.b)
 
     def _evaluate_rates(self):
         P, s = self.particles, self.search
-        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.drho, self.ax, self.az,
-                    self.abx, self.abz)
+        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.drho, self.ax,
+                    self.az, self.abx, self.abz)
 
     def step(self) -> float:
         """Advance one time step (integrate.py); returns dt. Raises InstabilityError."""

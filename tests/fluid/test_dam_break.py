@@ -39,3 +39,25 @@ def test_dam_break_front_follows_martin_moyce(scheme):
     exp_window = (T_EXP >= 1.5) & (T_EXP <= 3.0)
     speed_exp = np.polyfit(T_EXP[exp_window], Z_EXP[exp_window], 1)[0]
     assert speed == pytest.approx(speed_exp, rel=0.10)
+
+
+def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
+    """The wall pressure extrapolated from the water (fluid.wall_rule = "extrapolated") with
+    the breakwater's scheme (Riemann, beta_min = 0, no CSPM, Wendland, shifting) at dx =
+    0.02 m: over the collapse, the surge and the run-up on the far wall (1.5 s) no water
+    particle gets deeper than dx/2 into the floor or the side walls (measured: 0.23 dx).
+    Without the wall's Riemann term (rates.wall_pair) the bottom layer sank into the floor
+    under the falling column and the first particle fell out of the domain at 0.6 s."""
+    case = "cases/dam_break.toml"
+    dx = 0.02
+    sets = [f"fluid.dx={dx}", 'fluid.wall_rule="extrapolated"', "fluid.beta_min=0", 'fluid.correction="none"',
+            'fluid.kernel="wendland"', "fluid.h_factor=2", "fluid.shifting=1"]
+    sim = Simulation(load_scene(case, sets), case)
+    wall = load_scene(case)["wall"][0]
+    P = sim.fluid.particles
+    deepest = 0.0
+    while sim.t < 1.5:
+        sim.step()
+        f = P.kind == 0
+        deepest = max(deepest, wall["z0"] - P.z[f].min(), wall["x0"] - P.x[f].min(), P.x[f].max() - wall["x1"])
+    assert deepest < 0.5 * dx, deepest / dx
