@@ -58,8 +58,9 @@ SCHEMA = {
         "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α (paper eq. 11)", positive=True),
         "wall_rule": Key(str, "mean", "", "pressure of the wall particles: mean: the equation of state at α times "
                          "the mean of their own and their fluid neighbours' density (paper eq. 11); extrapolated: the "
-                         "fluid's pressure interpolated to them plus the hydrostatic step, not below 0 (Adami et al. 2012; "
-                         "experimental: it let water through walls in two runs, docs/fluid.md)",
+                         "fluid's pressure interpolated to them plus the hydrostatic step, not below 0 (Adami et al. 2012), "
+                         "with the Riemann problem against the wall along its normal (docs/fluid.md); for flows "
+                         "without moving bodies: in the breakwater it lifts the armour blocks",
                          ("mean", "extrapolated")),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),
