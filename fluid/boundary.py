@@ -34,8 +34,9 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
 
 
 # A wall particle has a normal where the gradient of its wall's particle volume is at least
-# this fraction of 1/h (about a quarter of what the first row of a flat wall reads): none
-# deep inside a wall, where the sum cancels.
+# this many 1/h: a sixth of what the first row of a flat wall reads (0.68/h with the
+# Wendland kernel at h = 2 dx, 0.59/h with the cubic spline at h = 1.3 dx); none deep inside
+# a wall, where the sum cancels (the middle row of three, cubic).
 NORMAL_MIN = 0.1
 
 
