@@ -60,7 +60,7 @@ SCHEMA = {
                          "the mean of their own and their fluid neighbours' density (paper eq. 11); extrapolated: the "
                          "fluid's pressure interpolated to them plus the hydrostatic step, not below 0 (Adami et al. 2012), "
                          "with the Riemann problem against the wall along its normal (docs/fluid.md); for flows "
-                         "without moving bodies: in the breakwater it lifts the armour blocks",
+                         "without moving bodies: restarted in the breakwater it lifted the armour blocks",
                          ("mean", "extrapolated")),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),
