@@ -52,8 +52,9 @@ def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
     dx = 0.02
     sets = [f"fluid.dx={dx}", 'fluid.wall_rule="extrapolated"', "fluid.beta_min=0", 'fluid.correction="none"',
             'fluid.kernel="wendland"', "fluid.h_factor=2", "fluid.shifting=1"]
-    sim = Simulation(load_scene(case, sets), case)
-    wall = load_scene(case)["wall"][0]
+    scene = load_scene(case, sets)
+    sim = Simulation(scene, case)
+    wall = scene["wall"][0]
     P = sim.fluid.particles
     deepest = 0.0
     while sim.t < 1.5:

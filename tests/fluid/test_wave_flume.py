@@ -146,8 +146,9 @@ def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):
     fluid/boundary.py) the node nearest the wall, fitted to the first-harmonic amplitude of
     seven gauges 2 dx apart about 3L/4 over the last 6 periods, is within 0.75 dx (1 % of
     L) of L/4 from the wall, as in linear theory; the a_1 left there is under 0.1 H.
-    Measured: +0.45 dx; with the paper's mean-density rule (eq. 11) -0.82 dx, toward the
-    paddle, and -1.5 dx in the paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
+    Measured: -0.002 dx (+0.45 dx without the rule's Riemann term against the wall); with
+    the paper's mean-density rule (eq. 11) -0.82 dx, toward the paddle, and -1.5 dx in the
+    paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
     gauges = {f"n{k}": 0.75 * L + 2 * k * DX for k in range(-3, 4)}
     periods = RETURN / T + 10
     path = flume(tmp_path, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T, gauges=gauges, end="wall",
