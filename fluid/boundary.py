@@ -2,10 +2,11 @@
 take part in continuity with their fluid neighbours, and get their pressure by one of two
 rules: ``mean`` (the paper's), the equation of state at α times the mean of their own
 density and that of their fluid neighbours; ``extrapolated`` (Adami, Hu & Adams 2012),
-the fluid's pressure interpolated to the wall particle plus the hydrostatic step to it."""
+the fluid's pressure interpolated to the wall particle plus the hydrostatic step to it,
+and the density that pressure gives (continuity's density is then overwritten)."""
 from numba import njit, prange
 
-from .eos import tait_pressure
+from .eos import GAMMA, tait_pressure
 from .kernels import KERNELS
 from .particles import FLUID
 from .specialise import specialise
@@ -45,11 +46,16 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b)
     i of k (Adami, Hu & Adams 2012, eq. 27, with the wall's own acceleration left out: a
     piston's is under a tenth of g). Not below zero: a wall pushes, never pulls; unclamped,
     the wall above a run-up reads tension and drew water into itself (standing wave at
-    dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour takes p(ρ_k), as
-    in ``wall_pressure``, which this replaces.
-    Also the wall's normal toward the fluid, n_k = −Σ_j V_j ∇_k W_kj / |…| over the
-    boundary neighbours j (away from the wall's mass; zero where |…| < NORMAL_MIN/h), for
-    the wall pair's Riemann term (rates.wall_pair). Part: ``kernel``."""
+    dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour keeps its density
+    and takes p(ρ_k), as in ``wall_pressure``, which this replaces. Otherwise its density is
+    the one its pressure gives, ρ_k = ρ0 (1 + p_k/B)^(1/7) (as Adami et al.
+    do): continuity alone let it drift (391-1428 kg/m³ in 1.5 s of the dam break with
+    shifting, to 78-173,000 in the breakwater), and V_k = m_k/ρ_k weighs the wall in the pair
+    force, the shifting and the probes.
+    Also the wall's normal toward the fluid, n_k = −Σ_j V⁰_j ∇_k W_kj / |…| over the
+    boundary neighbours j with their rest volumes V⁰_j = m_j/ρ0 (away from the wall's mass;
+    zero where |…| < NORMAL_MIN/h), for the wall pair's Riemann term (rates.wall_pair).
+    Part: ``kernel``."""
     for k in prange(rho.size):
         if kind[k] == FLUID:
             continue
@@ -66,11 +72,12 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b)
                 wsum += wkj
                 psum += wkj * (p[j] + rho[j] * g * (z[j] - z[k]))
             else:
-                vf = f * m[j] / rho[j]
+                vf = f * m[j] / rho0
                 gx -= vf * dx
                 gz -= vf * dz
         if wsum > 0.0:
             p[k] = max(psum / wsum, 0.0)
+            rho[k] = rho0 * (1.0 + p[k] / b) ** (1.0 / GAMMA)
         else:
             p[k] = tait_pressure(rho[k], rho0, b)
         norm = (gx * gx + gz * gz) ** 0.5

@@ -36,9 +36,11 @@ def wall_pressure(rho, kind, x, z, h, rho0, b, alpha):
 
 def extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern):
     """Adami et al. 2012 eq. 27, clamped at 0: p_k = max(Σ W (p_i + ρ_i g (z_i − z_k)) / Σ W, 0)
-    over fluid within 2h, else p(ρ_k); normal n_k = −Σ_j V_j ∇_k W_kj over the other
-    boundary particles within 2h, unit where |n_k| h > 0.1, else zero."""
+    over fluid within 2h and then ρ_k = ρ0 (1 + p_k/B)^(1/7), else p(ρ_k); normal n_k = −Σ_j (m_j/ρ0)
+    ∇_k W_kj over the other boundary particles within 2h, unit where |n_k| h > 0.1, else zero.
+    Returns p, ρ (the fluid's unchanged), n_x, n_z."""
     p = tait(rho, rho0, b)
+    rho = rho.copy()
     nx, nz = np.zeros(rho.size), np.zeros(rho.size)
     fluid = kind == 0
     for k in np.flatnonzero(~fluid):
@@ -47,12 +49,13 @@ def extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern):
         if near.any():
             wk = kern(r[near], h)[0]
             p[k] = max((wk * (p[near] + rho[near] * g * (z[near] - z[k]))).sum() / wk.sum(), 0.0)
+            rho[k] = rho0 * (1.0 + p[k] / b) ** (1.0 / 7.0)
         solid = ~fluid & (r < 2 * h) & (r > 0)
         dwdr = kern(r[solid], h)[1]
-        n = -(m[solid] / rho[solid] * dwdr / r[solid] * np.array([x[k] - x[solid], z[k] - z[solid]])).sum(1)
+        n = -(m[solid] / rho0 * dwdr / r[solid] * np.array([x[k] - x[solid], z[k] - z[solid]])).sum(1)
         if np.hypot(*n) * h > 0.1:
             nx[k], nz[k] = n / np.hypot(*n)
-    return p, nx, nz
+    return p, rho, nx, nz
 
 
 def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,

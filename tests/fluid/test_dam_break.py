@@ -7,6 +7,7 @@ import pytest
 
 from coupling.runner import Simulation
 from coupling.scene import load_scene
+from fluid import eos
 
 T_EXP = np.array([0.849, 1.212, 1.602, 2.283, 2.950, 3.598, 3.905, 4.592, 4.961, 5.316])
 Z_EXP = np.array([1.245, 1.443, 1.884, 2.689, 3.728, 4.528, 4.999, 5.841, 6.271, 6.717])
@@ -47,7 +48,10 @@ def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
     0.02 m: over the collapse, the surge and the run-up on the far wall (1.5 s) no water
     particle gets deeper than dx/2 into the floor or the side walls (measured: 0.23 dx).
     Without the wall's Riemann term (rates.wall_pair) the bottom layer sank into the floor
-    under the falling column and the first particle fell out of the domain at 0.6 s."""
+    under the falling column and the first particle fell out of the domain at 0.6 s.
+    The wall particles are no denser than the water pressing on them gives, ρ0 ≤ ρ_k ≤
+    ρ0 (1 + p_top/B)^(1/7) with p_top = max p_i + max ρ_i g 2h (the hydrostatic step across
+    the kernel); by continuity alone they had drifted to 391-1428 kg/m³."""
     case = "cases/dam_break.toml"
     dx = 0.02
     sets = [f"fluid.dx={dx}", 'fluid.wall_rule="extrapolated"', "fluid.beta_min=0", 'fluid.correction="none"',
@@ -56,9 +60,14 @@ def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
     sim = Simulation(scene, case)
     wall = scene["wall"][0]
     P = sim.fluid.particles
-    deepest = 0.0
+    F = sim.fluid
+    deepest, densest, lightest = 0.0, 0.0, np.inf
     while sim.t < 1.5:
         sim.step()
         f = P.kind == 0
         deepest = max(deepest, wall["z0"] - P.z[f].min(), wall["x0"] - P.x[f].min(), P.x[f].max() - wall["x1"])
+        p_top = P.p[f].max() + P.rho[f].max() * F.g * 2 * F.h
+        densest = max(densest, P.rho[~f].max() / eos.tait_density(p_top, F.rho0, F.b))
+        lightest = min(lightest, P.rho[~f].min() / F.rho0)
     assert deepest < 0.5 * dx, deepest / dx
+    assert lightest >= 1.0 - 1e-12 and densest <= 1.0 + 1e-12, (lightest, densest)

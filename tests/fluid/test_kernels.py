@@ -89,8 +89,8 @@ CASES = [("riemann", 0.2, "cspm", "cubic", "mean"), ("riemann", 0.0, "none", "cu
 
 @pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule", CASES)
 def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule):
-    """Wall pressure (and, for the extrapolated rule, the walls' normals) and the rates of
-    every particle as their O(N²) twins give them, to round-off."""
+    """Wall pressure (and, for the extrapolated rule, the walls' density and normals) and the
+    rates of every particle as their O(N²) twins give them, to round-off."""
     extrapolated = wall_rule == "extrapolated"
     x, z, u, w, rho, m, kind, dx = _layout(7, rows=3 if extrapolated else 1)
     h, c0, rho0, g, alpha, delta = 1.3 * dx, 20.0, 1000.0, 9.81, 0.05, 0.1
@@ -102,8 +102,9 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
     normals = None
     if extrapolated:
+        p_ref, rho_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern)
         boundary.extrapolated_pressure(kernel)(x, z, rho, m, kind, s.nbr, s.nn, p, nx, nz, h, g, rho0, b)
-        p_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern)
+        np.testing.assert_allclose(rho, rho_ref, rtol=1e-12)          # the walls' density from their pressure
         wet = np.array([kind[k] != 0 and (kind[s.nbr[k, :s.nn[k]]] == 0).any() for k in range(x.size)])
         np.testing.assert_allclose(nx[wet], nx_ref[wet], atol=1e-12)
         np.testing.assert_allclose(nz[wet], nz_ref[wet], atol=1e-12)
