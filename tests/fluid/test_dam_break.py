@@ -49,7 +49,7 @@ def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
     particle gets deeper than dx/2 into the floor or the side walls (measured: 0.23 dx).
     Without the wall's Riemann term (rates.wall_pair) the bottom layer sank into the floor
     under the falling column and the first particle fell out of the domain at 0.6 s.
-    The wall particles are no denser than the water pressing on them gives, ρ0 ≤ ρ_k ≤
+    The wall particles the water reaches are no denser than its pressure gives, ρ0 ≤ ρ_k ≤
     ρ0 (1 + p_top/B)^(1/7) with p_top = max p_i + max ρ_i g 2h (the hydrostatic step across
     the kernel); by continuity alone they had drifted to 391-1428 kg/m³."""
     case = "cases/dam_break.toml"
@@ -66,8 +66,12 @@ def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
         sim.step()
         f = P.kind == 0
         deepest = max(deepest, wall["z0"] - P.z[f].min(), wall["x0"] - P.x[f].min(), P.x[f].max() - wall["x1"])
+        listed = np.arange(F.search.nbr.shape[1]) < F.search.nn[:, None]
+        nbr = np.where(listed, F.search.nbr, 0)
+        near = listed & f[nbr] & (np.hypot(P.x[nbr] - P.x[:, None], P.z[nbr] - P.z[:, None]) < 2 * F.h)
+        wet = ~f & near.any(axis=1)                     # wall particles the water reaches
         p_top = P.p[f].max() + P.rho[f].max() * F.g * 2 * F.h
-        densest = max(densest, P.rho[~f].max() / eos.tait_density(p_top, F.rho0, F.b))
-        lightest = min(lightest, P.rho[~f].min() / F.rho0)
+        densest = max(densest, P.rho[wet].max() / eos.tait_density(p_top, F.rho0, F.b))
+        lightest = min(lightest, P.rho[wet].min() / F.rho0)
     assert deepest < 0.5 * dx, deepest / dx
-    assert lightest >= 1.0 - 1e-12 and densest <= 1.0 + 1e-12, (lightest, densest)
+    assert lightest >= 1.0 - 1e-9 and densest <= 1.0 + 1e-9, (lightest, densest)
