@@ -67,6 +67,10 @@ def build_fluid(scene, path="<scene>", moving=()):
         raise SceneError(f"{path}: [fluid] beta_min: must be ≤ 1 (a fraction of c0), got {f['beta_min']}")
     if f["rho_min"] >= 1.0 or f["rho_max"] <= 1.0:
         raise SceneError(f"{path}: [fluid] rho_min must be < 1 < rho_max (fractions of rho0)")
+    if f["wall_rule"] == "extrapolated" and f["shifting"] > 0:
+        raise SceneError(f"{path}: [fluid] wall_rule = \"extrapolated\" with shifting = {f['shifting']:g}: together "
+                         "they spread the water out, its volume growing (13 % in 20 s in the breakwater at dx = "
+                         "0.02 m; docs/fluid.md); set shifting = 0 or wall_rule = \"mean\"")
     correction = f["correction"]
     if correction == "auto":
         correction = "cspm" if f["scheme"] == "riemann" else "none"

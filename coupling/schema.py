@@ -59,8 +59,8 @@ SCHEMA = {
         "wall_rule": Key(str, "mean", "", "pressure of the wall particles: mean: the equation of state at α times "
                          "the mean of their own and their fluid neighbours' density (paper eq. 11); extrapolated: the "
                          "fluid's pressure interpolated to them plus the hydrostatic step, not below 0 (Adami et al. 2012), "
-                         "with the Riemann problem against the wall along its normal (docs/fluid.md); for flows "
-                         "without moving bodies: restarted in the breakwater it lifted the armour blocks",
+                         "with the Riemann problem against the wall along its normal, and the density that pressure "
+                         "gives (docs/fluid.md); not with shifting (the water's volume grows)",
                          ("mean", "extrapolated")),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),

@@ -20,6 +20,8 @@ def _run(tmp_path, scene_path, *extra):
                                           "(did you mean 'tank'?)"),
     (("x1 = 0.4\nz0 = 0.0\nz1 = 0.2", "x1 = 0.6\nz0 = 0.0\nz1 = 0.2"), "[[fluid.block]] #1: water outside the walls"),
     (("[output]", "[outptu]"), "unknown section [outptu] (did you mean 'output'?)"),
+    (("dx = 0.04", 'dx = 0.04\nwall_rule = "extrapolated"\nshifting = 1.0'),
+     '[fluid] wall_rule = "extrapolated" with shifting = 1: together they spread the water out'),
 ])
 def test_bad_scene_exits_2_with_message_and_no_file(tmp_path, capsys, edit, expect):
     path = write_tank(tmp_path)

@@ -44,18 +44,19 @@ def test_dam_break_front_follows_martin_moyce(scheme):
 
 def test_extrapolated_wall_keeps_the_collapsing_column_out_of_the_floor():
     """The wall pressure extrapolated from the water (fluid.wall_rule = "extrapolated") with
-    the breakwater's scheme (Riemann, beta_min = 0, no CSPM, Wendland, shifting) at dx =
-    0.02 m: over the collapse, the surge and the run-up on the far wall (1.5 s) no water
-    particle gets deeper than dx/2 into the floor or the side walls (measured: 0.23 dx).
-    Without the wall's Riemann term (rates.wall_pair) the bottom layer sank into the floor
-    under the falling column and the first particle fell out of the domain at 0.6 s.
+    the breakwater's scheme (Riemann, beta_min = 0, no CSPM, Wendland) without shifting (the
+    scene refuses the two together) at dx = 0.02 m: over the collapse, the surge and the
+    run-up on the far wall (1.5 s) no water particle gets deeper than dx/2 into the floor or
+    the side walls (measured: none past a wall's face). Without the wall's Riemann term
+    (rates.wall_pair) the bottom layer sank into the floor under the falling column, 7.5 dx
+    deep, and a particle fell out of the domain at 1.28 s.
     The wall particles the water reaches are no denser than its pressure gives, ρ0 ≤ ρ_k ≤
     ρ0 (1 + p_top/B)^(1/7) with p_top = max p_i + max ρ_i g 2h (the hydrostatic step across
-    the kernel); by continuity alone they had drifted to 391-1428 kg/m³."""
+    the kernel); by continuity alone (with shifting) they had drifted to 391-1428 kg/m³."""
     case = "cases/dam_break.toml"
     dx = 0.02
     sets = [f"fluid.dx={dx}", 'fluid.wall_rule="extrapolated"', "fluid.beta_min=0", 'fluid.correction="none"',
-            'fluid.kernel="wendland"', "fluid.h_factor=2", "fluid.shifting=1"]
+            'fluid.kernel="wendland"', "fluid.h_factor=2"]
     scene = load_scene(case, sets)
     sim = Simulation(scene, case)
     wall = scene["wall"][0]
