@@ -48,9 +48,9 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b)
     the wall above a run-up reads tension and drew water into itself (standing wave at
     dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour keeps its density
     and takes p(ρ_k), as in ``wall_pressure``, which this replaces. Otherwise its density is
-    the one its pressure gives, ρ_k = ρ0 (1 + p_k/B)^(1/7) (as Adami et al.
-    do): continuity alone let it drift (391-1428 kg/m³ in 1.5 s of the dam break with
-    shifting, to 78-173,000 in the breakwater), and V_k = m_k/ρ_k weighs the wall in the pair
+    the one its pressure gives, ρ_k = ρ0 (1 + p_k/B)^(1/7), as Adami et al. set it:
+    continuity alone let it drift (391-1428 kg/m³ in 1.5 s of the dam break with shifting,
+    78-173,000 kg/m³ in the breakwater), and V_k = m_k/ρ_k weighs the wall in the pair
     force, the shifting and the probes.
     Also the wall's normal toward the fluid, n_k = −Σ_j V⁰_j ∇_k W_kj / |…| over the
     boundary neighbours j with their rest volumes V⁰_j = m_j/ρ0 (away from the wall's mass;
