@@ -31,6 +31,14 @@ CROWN = {"p8": (2.45, 2.05), "p9": (1.0, 0.8), "p10": (0.5, 0.4)}
 SLOPE = {"p5": 1.8, "p6": 2.2, "p7": 3.2}
 SMOOTH = 5            # samples (probe_dt = 2 ms) in the running mean of the pressure peaks
 SETTLED = 10.0        # s, from when the wave train at the slope is steady (the gauge table)
+WINDOWS = (1, 5, 10, 25, 50)   # running means (samples) of the crown-wall filter table
+
+
+def per_wave_peaks(t, p, period, samples):
+    """Each period's peak (windows of ``period`` from SETTLED) of the running mean over ``samples``."""
+    smooth = np.convolve(p, np.ones(samples) / samples, mode="same")
+    starts = np.arange(SETTLED, t[-1] - period + 1e-9, period)
+    return smooth, [smooth[(t >= a) & (t < a + period)].max() for a in starts]
 
 
 def snapshots(f, times, name):
@@ -113,9 +121,7 @@ def report(h5, threads=None):
                 t, p = g["t"][:], g["value"][:] / 1e3
                 ax.plot(t, p, lw=0.7, label=n)
                 late = t > 2.0
-                smooth = np.convolve(p, np.ones(SMOOTH) / SMOOTH, mode="same")
-                starts = np.arange(SETTLED, t[-1] - period + 1e-9, period)
-                per_wave = [smooth[(t >= a) & (t < a + period)].max() for a in starts]
+                smooth, per_wave = per_wave_peaks(t, p, period, SMOOTH)
                 rows.append((n, g.attrs["x"], g.attrs["z"], p[late].max(), smooth[late].max(),
                              np.median(per_wave) if per_wave else np.nan, p[late].min()))
             ax.legend(fontsize=7, ncol=7)
@@ -145,6 +151,17 @@ def report(h5, threads=None):
                   "mean is closer to what a pressure cell records than single-step SPH spikes; the median over "
                   f"the waves of each period's peak (windows of T = {period:g} s from t = {SETTLED:g} s) says what "
                   "a typical wave gives, where the largest peak is one wave's.", ""]
+        probe_dt = scene["output"]["probe_dt"]
+        lines += ["Crown wall against the filter: the median per-wave peak (kPa, t ≥ "
+                  f"{SETTLED:g} s) after a running mean of each length.", "",
+                  "| point | " + " | ".join(f"{1e3 * k * probe_dt:g} ms" for k in WINDOWS) + " | measured |",
+                  "|---|" + "---|" * (len(WINDOWS) + 1)]
+        for n, (_, measured) in CROWN.items():
+            g = f["probes"][n]
+            t, p = g["t"][:], g["value"][:] / 1e3
+            medians = [np.median(per_wave_peaks(t, p, period, k)[1]) for k in WINDOWS]
+            lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in medians) + f" | {measured} |")
+        lines.append("")
         names = sorted(f["bodies"])
         fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
         lines += ["## Blocks (the paper left block forces and motion to future work)", "",
