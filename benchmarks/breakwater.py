@@ -159,7 +159,8 @@ def report(h5, threads=None):
         for n, (_, measured) in CROWN.items():
             g = f["probes"][n]
             t, p = g["t"][:], g["value"][:] / 1e3
-            medians = [np.median(per_wave_peaks(t, p, period, k)[1]) for k in WINDOWS]
+            waves = [per_wave_peaks(t, p, period, k)[1] for k in WINDOWS]
+            medians = [np.median(w) if w else np.nan for w in waves]
             lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in medians) + f" | {measured} |")
         lines.append("")
         names = sorted(f["bodies"])
