@@ -6,7 +6,7 @@ the fluid's pressure interpolated to the wall particle plus the hydrostatic step
 and the density that pressure gives (continuity's density is then overwritten)."""
 from numba import njit, prange
 
-from .eos import GAMMA, tait_pressure
+from .eos import tait_density, tait_pressure
 from .kernels import KERNELS
 from .particles import FLUID
 from .specialise import specialise
@@ -77,7 +77,7 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b)
                 gz -= vf * dz
         if wsum > 0.0:
             p[k] = max(psum / wsum, 0.0)
-            rho[k] = rho0 * (1.0 + p[k] / b) ** (1.0 / GAMMA)
+            rho[k] = tait_density(p[k], rho0, b)
         else:
             p[k] = tait_pressure(rho[k], rho0, b)
         norm = (gx * gx + gz * gz) ** 0.5

@@ -18,9 +18,10 @@ def tait_pressure(rho, rho0, b):
     return b * (r2 * r2 * r2 * r - 1.0)
 
 
-def tait_density(p, rho0: float, b: float):
-    """Inverse of the Tait law: ρ = ρ0 (1 + p/B)^(1/7)."""
-    return rho0 * (1.0 + np.asarray(p) / b) ** (1.0 / GAMMA)
+@njit(cache=True, inline="always")
+def tait_density(p, rho0, b):
+    """Inverse of the Tait law: ρ = ρ0 (1 + p/B)^(1/7) (a number or an array)."""
+    return rho0 * (1.0 + p / b) ** (1.0 / GAMMA)
 
 
 def hydrostatic_density(z, surface: float, rho0: float, b: float, g: float):
