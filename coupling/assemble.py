@@ -57,33 +57,19 @@ def _blocks(scene, path, walls):
 def build_fluid(scene, path="<scene>", moving=()):
     """The FluidSolver and its probes for a scene with [fluid]; ``moving`` are the moving
     boundaries (the coupler's blocks)."""
+    from fluid.config import FluidConfig
     from fluid.particles import FLUID
     from fluid.solver import FluidSolver
 
     f, run = scene["fluid"], scene["run"]
     walls = _walls(scene, path)
     blocks = _blocks(scene, path, walls)
-    if f["beta_min"] > 1.0:
-        raise SceneError(f"{path}: [fluid] beta_min: must be ≤ 1 (a fraction of c0), got {f['beta_min']}")
-    if f["rho_min"] >= 1.0 or f["rho_max"] <= 1.0:
-        raise SceneError(f"{path}: [fluid] rho_min must be < 1 < rho_max (fractions of rho0)")
-    if f["wall_rule"] == "extrapolated" and f["shifting"] > 0:
-        raise SceneError(f"{path}: [fluid] wall_rule = \"extrapolated\" with shifting = {f['shifting']:g}: together "
-                         "they spread the water out, its volume growing (13 % in 20 s in the breakwater at dx = "
-                         "0.02 m; docs/fluid.md); set shifting = 0 or wall_rule = \"mean\"")
-    correction = f["correction"]
-    if correction == "auto":
-        correction = "cspm" if f["scheme"] == "riemann" else "none"
-    layers = f["layers"] or math.ceil(2 * f["h_factor"] - 1e-9)
+    try:
+        config = FluidConfig.from_scene(f, run)
+    except ValueError as err:
+        raise SceneError(f"{path}: [fluid] {err}") from None
     pistons, zones = _wave_parts(scene, path, blocks)
-    solver = FluidSolver(
-        dx=f["dx"], rho0=f["rho0"], c0=f["c0"], c0_factor=f["c0_factor"], depth=f["depth"],
-        h_factor=f["h_factor"], kernel=f["kernel"], scheme=f["scheme"], beta_min=f["beta_min"],
-        correction=correction, alpha=f["alpha"], delta=f["delta"], gravity=run["gravity"],
-        wall_alpha=f["wall_alpha"], layers=layers, cfl=run["cfl"], force_factor=run["force_factor"],
-        reorder_every=f["reorder_every"], rho_band=(f["rho_min"], f["rho_max"]), blocks=blocks, walls=walls,
-        moving=list(moving) + pistons, damping=zones, shifting=f["shifting"], skin=f["skin"],
-        wall_rule=f["wall_rule"])
+    solver = FluidSolver(config, blocks=blocks, walls=walls, moving=list(moving) + pistons, damping=zones)
     for piston in pistons:
         piston.attach(solver)
     for n, block in enumerate(blocks):

@@ -43,25 +43,27 @@ SCHEMA = {
         "c0": Key(float, 0.0, "m/s", "numerical sound speed; 0 means c0_factor·√(g·depth)", low=0.0),
         "c0_factor": Key(float, 10.0, "", "c0 as a multiple of √(g·depth) when c0 = 0", positive=True),
         "depth": Key(float, 0.0, "m", "reference depth for c0; 0 means the tallest water block", low=0.0),
-        "kernel": Key(str, "cubic", "", "smoothing kernel (paper eq. 2: cubic)", ("cubic", "wendland")),
-        "h_factor": Key(float, 1.3, "", "smoothing length h as a multiple of dx", low=0.5),
+        "kernel": Key(str, "wendland", "", "smoothing kernel: wendland (Wendland C2, does not pair) or cubic "
+                      "(the paper's eq. 2)", ("wendland", "cubic")),
+        "h_factor": Key(float, 2.0, "", "smoothing length h as a multiple of dx", low=0.5),
         "scheme": Key(str, "riemann", "", "riemann: Riemann solver in the pairs (paper eq. 8-9); "
                       "classic: artificial viscosity + δ-SPH", ("riemann", "classic")),
-        "beta_min": Key(float, 0.2, "", "Riemann dissipation floor: β = clip(3 max(ΔU, 0), beta_min·c0, c0); "
+        "beta_min": Key(float, 0.0, "", "Riemann dissipation floor: β = clip(3 max(ΔU, 0), beta_min·c0, c0); "
                         "0 is the low-dissipation solver of Zhang et al. 2017, 1 the acoustic one", low=0.0),
-        "correction": Key(str, "auto", "", "kernel-gradient correction; auto = cspm for riemann, "
-                          "none for classic", ("auto", "cspm", "none")),
+        "correction": Key(str, "none", "", "kernel-gradient correction of the fluid-fluid pairs: none, or the "
+                          "paper's cspm", ("none", "cspm")),
         "alpha": Key(float, 0.02, "", "artificial viscosity α (classic scheme)", low=0.0),
         "delta": Key(float, 0.1, "", "δ-SPH density diffusion coefficient (classic scheme)", low=0.0),
-        "shifting": Key(float, 0.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017; fluid/shifting.py): "
-                        "0 off, 1 their value; keeps the particles evenly spread under breaking waves", low=0.0),
-        "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α (paper eq. 11)", positive=True),
-        "wall_rule": Key(str, "mean", "", "pressure of the wall particles: mean: the equation of state at α times "
-                         "the mean of their own and their fluid neighbours' density (paper eq. 11); extrapolated: the "
-                         "fluid's pressure interpolated to them plus the hydrostatic step, not below 0 (Adami et al. 2012), "
-                         "with the Riemann problem against the wall along its normal, and the density that pressure "
-                         "gives (docs/fluid.md); not with shifting (the water's volume grows)",
-                         ("mean", "extrapolated")),
+        "shifting": Key(float, 1.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017; fluid/shifting.py), "
+                        "its displacement carried in the continuity equation: 0 off, 1 their value; keeps the "
+                        "particles evenly spread under breaking waves", low=0.0),
+        "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α of the paper's rule (eq. 11)", positive=True),
+        "wall_rule": Key(str, "extrapolated", "", "pressure of the wall particles: extrapolated: the fluid's pressure "
+                         "interpolated to them plus the step that gravity and the wall's own acceleration give, not "
+                         "below 0 (Adami et al. 2012), the density that pressure gives, and the Riemann problem "
+                         "against the wall along its normal (Zhang et al. 2017); mean: the equation of state at α "
+                         "times the mean of their own and their fluid neighbours' density (the paper's eq. 11, kept "
+                         "for comparison; docs/fluid.md)", ("extrapolated", "mean")),
         "layers": Key(int, 0, "", "rows of wall particles; 0 means enough for a full kernel", low=0),
         "reorder_every": Key(int, 20, "steps", "reorder particles by cell every this many steps", low=1),
         "skin": Key(float, 0.1, "2h", "Verlet skin of the neighbour table (rows hold pairs within (1 + skin)·2h; "

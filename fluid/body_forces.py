@@ -11,14 +11,14 @@ from numba import prange
 
 from .kernels import KERNELS
 from .particles import BODY, FLUID
-from .rates import H, SCHEMES
+from .rates import SCHEMES
 from .specialise import specialise
 
 
 def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, fz):
     """fx, fz: the fluid's force on every BODY particle (0 for the others), N per metre.
     Parts: ``kernel``, ``pair_wall``."""
-    h = prm[H]
+    h = prm.h
     for k in prange(x.size):
         sx = 0.0
         sz = 0.0

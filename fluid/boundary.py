@@ -16,7 +16,8 @@ from .specialise import specialise
 def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
     """p_k = p(α (ρ_k + ρ̄_i)/2), ρ̄_i = (1/n) Σ_i ρ_i over the n fluid neighbours of k
     closer than ``support`` (paper eq. 11; α = 1.0002 in the paper). A boundary particle
-    with no fluid neighbour keeps p(ρ_k)."""
+    with no fluid neighbour is dry: p_k = 0 (no fluid particle sees it; the probes read it
+    as dry)."""
     r2max = support * support
     for k in prange(rho.size):
         if kind[k] == FLUID:
@@ -31,7 +32,7 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
         if count > 0:
             p[k] = tait_pressure(alpha * 0.5 * (rho[k] + total / count), rho0, b)
         else:
-            p[k] = tait_pressure(rho[k], rho0, b)
+            p[k] = 0.0
 
 
 # A wall particle has a normal where the gradient of its wall's particle volume is at least
@@ -41,13 +42,17 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
 NORMAL_MIN = 0.1
 
 
-def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b):
-    """p_k = max(Σ_i W_ki (p_i + ρ_i g (z_i − z_k)) / Σ_i W_ki, 0) over the fluid neighbours
-    i of k (Adami, Hu & Adams 2012, eq. 27, with the wall's own acceleration left out: a
-    piston's is under a tenth of g). Not below zero: a wall pushes, never pulls; unclamped,
-    the wall above a run-up reads tension and drew water into itself (standing wave at
-    dx = 0.01 m, t = 15-19 s). A boundary particle with no fluid neighbour keeps its density
-    and takes p(ρ_k), as in ``wall_pressure``, which this replaces. Otherwise its density is
+def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, ax, az, h, g, rho0, b):
+    """p_k = max(Σ_i W_ki (p_i + ρ_i (g − a_k)·(r_k − r_i)) / Σ_i W_ki, 0) over the fluid
+    neighbours i of k, g = (0, −g) and a_k = (ax_k, az_k) the boundary particle's own
+    acceleration (Adami, Hu & Adams 2012, eq. 27): the fluid's pressure interpolated to the
+    wall particle plus the step that the hydrostatic and the wall's accelerating push put
+    between them. Not below zero: a wall pushes, never pulls. Unclamped (the water's
+    hydrostatic field continued into the wall above the water line, the wall pair itself
+    kept from pulling), a particle thrown off the wall in the dam break on a wall fell to
+    0.7 ρ0 at 1.25 s; earlier, the wall above a run-up read tension and drew water into
+    itself. A boundary particle with no fluid neighbour is dry: it keeps its density
+    and p_k = 0, as in ``wall_pressure``, which this replaces. Otherwise its density is
     the one its pressure gives, ρ_k = ρ0 (1 + p_k/B)^(1/7), as Adami et al. set it:
     continuity alone let it drift (391-1428 kg/m³ in 1.5 s of the dam break with shifting,
     78-173,000 kg/m³ in the breakwater), and V_k = m_k/ρ_k weighs the wall in the pair
@@ -70,7 +75,7 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b)
             wkj, f = kernel((dx * dx + dz * dz) ** 0.5, h)
             if kind[j] == FLUID:
                 wsum += wkj
-                psum += wkj * (p[j] + rho[j] * g * (z[j] - z[k]))
+                psum += wkj * (p[j] + rho[j] * ((g + az[k]) * (z[j] - z[k]) + ax[k] * (x[j] - x[k])))
             else:
                 vf = f * m[j] / rho0
                 gx -= vf * dx
@@ -79,7 +84,7 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, h, g, rho0, b)
             p[k] = max(psum / wsum, 0.0)
             rho[k] = tait_density(p[k], rho0, b)
         else:
-            p[k] = tait_pressure(rho[k], rho0, b)
+            p[k] = 0.0
         norm = (gx * gx + gz * gz) ** 0.5
         if norm * h > NORMAL_MIN:
             nx[k] = gx / norm

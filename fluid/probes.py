@@ -11,14 +11,14 @@ from .specialise import specialise
 
 
 def fluid_sums_template(px, pz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, order, cell_start):
-    """Kernel sums near (px, pz): returns (Σ V_j W, Σ p_j V_j W) over the fluid particles
-    and Σ V_k W over the boundary particles (the part of the kernel inside solids).
-    Part: ``kernel``."""
+    """Kernel sums near (px, pz): returns (Σ V_j W over the fluid particles, the same over the
+    boundary particles that the water presses on (p_k > 0: the wall rule gives them the
+    water's pressure, boundary.py), and Σ p_j V_j W over both). Part: ``kernel``."""
     cx = int((px - xmin) / cell)
     cz = int((pz - zmin) / cell)
     vol = 0.0
+    pressed = 0.0
     pres = 0.0
-    solid = 0.0
     for jz in range(max(cz - 1, 0), min(cz + 2, ncz)):
         for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
             c = jz * ncx + jx
@@ -27,19 +27,14 @@ def fluid_sums_template(px, pz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx,
                 r = math.hypot(px - x[j], pz - z[j])
                 wij, f = kernel(r, h)
                 v = m[j] / rho[j] * wij
-                if kind[j] != FLUID:
-                    solid += v
+                if kind[j] == FLUID:
+                    vol += v
+                elif p[j] > 0.0:
+                    pressed += v
+                else:
                     continue
-                vol += v
                 pres += p[j] * v
-    return vol, pres, solid
-
-
-def wet_fraction(vol, solid):
-    """The share of the kernel outside solids that water covers, Σ_fluid V W / (1 − Σ_solid V W):
-    1 under water, also on a wall face or in a corner; ½ on the free surface; 0 dry."""
-    room = 1.0 - solid
-    return vol / room if room > 1e-6 else 0.0
+    return vol, pressed, pres
 
 
 def surface_template(px, ztop, zbot, step, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz,
@@ -97,10 +92,13 @@ def probe_kernels(kernel: str):
 class Probe:
     """A named probe; ``sample(solver)`` returns its value at the solver's current state.
 
-    kinds: ``pressure`` (Pa, Shepard-normalised kernel interpolation over fluid
-    neighbours, p = Σ p_j V_j W / Σ V_j W, where the wet fraction (``wet_fraction``)
-    is at least ``wet_min``, else 0: a point the water does not cover reads atmospheric
-    pressure, not that of a splash a kernel radius away);
+    kinds: ``pressure`` (Pa, Shepard-normalised kernel interpolation p = Σ p_j V_j W / Σ V_j W
+    over the fluid particles and the boundary particles the water presses on, which carry
+    the water's pressure extrapolated to them (boundary.py), where that wet share Σ V_j W
+    of the kernel is at least ``wet_min``, else 0: ½ on the free surface, 1 under water, on
+    a wall's face and in a corner, whatever gap the water leaves at the face; a point the
+    water does not cover reads atmospheric pressure, not that of a splash a kernel radius
+    away);
     ``elevation`` (m, the z where the fluid fraction Σ V_j W falls to ½ on the vertical
     through x; NaN if dry); ``front`` (m, the leading edge x_max + dx/2 of the fluid
     along the bed at z, ignoring droplets with fewer than 3 fluid neighbours).
@@ -119,9 +117,9 @@ class Probe:
                 s.order, s.cell_start)
         sums, surface = probe_kernels(solver.kernel)
         if self.kind == "pressure":
-            vol, pres, solid = sums(self.x, self.z, *args)
-            wet = wet_fraction(vol, solid)
-            return pres / vol if vol > 1e-6 and wet >= self.wet_min else 0.0
+            vol, pressed, pres = sums(self.x, self.z, *args)
+            wet = vol + pressed
+            return pres / wet if wet > 1e-6 and wet >= self.wet_min else 0.0
         if self.kind == "elevation":
             ztop = g.zmin + g.ncz * g.cell
             return float(surface(self.x, ztop, g.zmin, 0.5 * solver.h, *args))

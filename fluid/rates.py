@@ -14,6 +14,7 @@ the one form 1/ρ_j (the compiler computes it once per pair), and divide by what
 fixed over a row (ρ_i, c0) through a reciprocal that is hoisted out of the row.
 """
 import math
+from typing import NamedTuple
 
 from numba import njit, prange
 
@@ -21,9 +22,26 @@ from .kernels import KERNELS, SUPPORT
 from .particles import BODY, FLUID
 from .specialise import specialise
 
-# Layout of the parameter vector handed to the kernels (filled by ``parameters``).
-H, C0, RHO0, G, B, ALPHA, DELTA, DET_LO, DET_HI, BETA_MIN, WALL_RIEMANN = range(11)
-N_PARAMS = 11
+
+
+class PairParams(NamedTuple):
+    """The constants the pair functions read: smoothing length h (m), sound speed c0 (m/s),
+    rest density ρ0 (kg/m³), gravity g (m/s²), Tait stiffness B (Pa), artificial viscosity α
+    and density diffusion δ (classic scheme), the CSPM guard's det L bounds, the Riemann
+    dissipation floor β_min, and extrapolated (1.0 with the extrapolated wall rule: the wall
+    pair carries the Riemann term against the wall's normal)."""
+
+    h: float
+    c0: float
+    rho0: float
+    g: float
+    b: float
+    alpha: float
+    delta: float
+    det_lo: float
+    det_hi: float
+    beta_min: float
+    extrapolated: float
 
 
 @njit(cache=True, inline="always")
@@ -43,10 +61,10 @@ def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     ez = -dz * inv_r
     dun = (u[i] - u[j]) * ex + (w[i] - w[j]) * ez  # U_L − U_R
     rb = 0.5 * (rho[i] + rho[j])
-    c = prm[C0]
-    beta = min(max(3.0 * max(dun, 0.0), prm[BETA_MIN] * c), c)
+    c = prm.c0
+    beta = min(max(3.0 * max(dun, 0.0), prm.beta_min * c), c)
     pstar = 0.5 * (p[i] + p[j]) + 0.5 * rb * beta * dun
-    q = 0.5 * (p[i] - p[j] + rb * prm[G] * (z[i] - z[j])) / (rb * c)  # U* − Ū
+    q = 0.5 * (p[i] - p[j] + rb * prm.g * (z[i] - z[j])) / (rb * c)  # U* − Ū
     inv_j = 1.0 / rho[j]
     vj = m[j] * inv_j
     k = 2.0 * rho[i] * vj
@@ -55,42 +73,63 @@ def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
 
 
 @njit(cache=True, inline="always")
-def wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
-    """Fluid-wall pair of the Riemann scheme, paper eq. 10: momentum
-    −m_k (p_i/ρ_i² + p_k/ρ_k²) ∇W, continuity ρ_i V_k u_ik·∇W.
-    With prm[WALL_RIEMANN] (the extrapolated wall rule) the Riemann problem against the
-    wall is added along its normal n_k, the wall side mirroring the fluid's (Zhang, Hu &
-    Adams 2017): a particle in front of the wall ((x_i − x_k)·n_k > 0) approaching it at
-    v = −u_ik·n_k > 0 has U_L − U_R = 2v and P* gains ½ ρ_i β (2v) with the acoustic
-    β = c0: momentum −2 V_k c0 v ∇W. The extrapolated pressure alone is a smooth mean of
-    the water's and does not stop water from sinking into a floor (dam break at dx =
-    0.02 m: through it within 0.6 s); the low-dissipation β = min(6v, c0) still let a
-    slowly sinking layer through (0.74 s), a signed term (pulling on separation) drew
-    water in (1.77 s). Only the normal approach is resisted: along the pair direction the
-    term would act on the tangential velocity and brake the flow like friction."""
+def symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
+    """Paper eq. 6-7 (and eq. 10 against a wall): momentum −m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W,
+    continuity ρ_i V_j u_ij·∇W."""
     inv_j = 1.0 / rho[j]
     vj = m[j] * inv_j
     k = rho[i] * vj
     s = -(m[j] * (p[i] * (1.0 / (rho[i] * rho[i]))) + vj * p[j] * inv_j)
-    if prm[WALL_RIEMANN] > 0.0 and dx * nx[j] + dz * nz[j] > 0.0:
+    return s, k * (u[i] - u[j]), k * (w[i] - w[j])
+
+
+@njit(cache=True, inline="always")
+def wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
+    """Fluid-wall pair, paper eq. 10 (``symmetric_pair``). With prm.extrapolated (the
+    extrapolated wall rule) the Riemann problem against the wall is added along its
+    normal n_k, the wall side mirroring the fluid's (Zhang, Hu & Adams 2017, as in
+    SPHinXsys): a particle in front of the wall ((x_i − x_k)·n_k > 0) approaching it at
+    v = −u_ik·n_k > 0 has U_L − U_R = 2v, and P* gains ½ ρ_i β (2v) with their
+    low-dissipation limiter β = min(3 (U_L − U_R), c0) = min(6v, c0): momentum
+    −2 V_k min(6v, c0) v ∇W. The extrapolated pressure alone is a smooth mean of the water's
+    and does not stop water from sinking into a floor (dam break at dx = 0.02 m: 6-7.5 dx
+    deep within 1.3 s); this term holds it within dx/2 of the face. The acoustic β = c0
+    also holds it, but damps waves: a viscous ρ c0 v on every small approach (the tests'
+    progressive wave 6 % lower, docs/fluid.md). Only the normal approach is resisted: along
+    the pair direction the term would act on the tangential velocity and brake the flow
+    like friction."""
+    s, vx, vz = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    if prm.extrapolated > 0.0 and dx * nx[j] + dz * nz[j] > 0.0:
         v = (u[j] - u[i]) * nx[j] + (w[j] - w[i]) * nz[j]
         if v > 0.0:
-            s -= 2.0 * vj * prm[C0] * v
-    return s, k * (u[i] - u[j]), k * (w[i] - w[j])
+            s -= 2.0 * (m[j] / rho[j]) * min(6.0 * v, prm.c0) * v
+    return s, vx, vz
+
+
+@njit(cache=True, inline="always")
+def viscosity(i, j, dx, dz, r, u, w, rho, m, prm):
+    """Monaghan's artificial viscosity, the momentum coefficient −m_j Π_ij with
+    Π_ij = −α c0 μ_ij/ρ̄ for approaching pairs, μ_ij = h u_ij·x_ij/(r² + 0.01h²)."""
+    vr = (u[i] - u[j]) * dx + (w[i] - w[j]) * dz
+    if vr >= 0.0:
+        return 0.0
+    h = prm.h
+    return m[j] * prm.alpha * prm.c0 * h * vr / ((r * r + 0.01 * h * h) * (0.5 * (rho[i] + rho[j])))
 
 
 @njit(cache=True, inline="always")
 def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Standard WCSPH (paper eq. 6-7) with Monaghan's artificial viscosity:
-    momentum −m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W, Π_ij = −α c0 μ_ij/ρ̄ for approaching
-    pairs, μ_ij = h u_ij·x_ij/(r² + 0.01h²); continuity ρ_i V_j u_ij·∇W: ``wall_pair``'s
-    terms plus Π_ij."""
+    momentum −m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W, continuity ρ_i V_j u_ij·∇W."""
+    s, vx, vz = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    return s + viscosity(i, j, dx, dz, r, u, w, rho, m, prm), vx, vz
+
+
+@njit(cache=True, inline="always")
+def classic_wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
+    """The classic scheme against a wall: ``wall_pair`` plus the artificial viscosity."""
     s, vx, vz = wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
-    vr = (u[i] - u[j]) * dx + (w[i] - w[j]) * dz
-    if vr < 0.0:
-        h = prm[H]
-        s += m[j] * prm[ALPHA] * prm[C0] * h * vr / ((r * r + 0.01 * h * h) * (0.5 * (rho[i] + rho[j])))
-    return s, vx, vz
+    return s + viscosity(i, j, dx, dz, r, u, w, rho, m, prm), vx, vz
 
 
 @njit(cache=True, inline="always")
@@ -100,8 +139,8 @@ def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     hydrostatic part ρ^H_ji = ρ0 g (z_i − z_j)/c0² (linearised Tait) is taken out so that
     a column at rest stays at rest."""
     s, vx, vz = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
-    rh = (prm[RHO0] * prm[G] * (1.0 / (prm[C0] * prm[C0]))) * (z[i] - z[j])
-    d = (2.0 * prm[DELTA] * prm[H] * prm[C0]) * (m[j] * (1.0 / rho[j])) * (rho[j] - rho[i] - rh) / (r * r)
+    rh = (prm.rho0 * prm.g * (1.0 / (prm.c0 * prm.c0))) * (z[i] - z[j])
+    d = (2.0 * prm.delta * prm.h * prm.c0) * (m[j] * (1.0 / rho[j])) * (rho[j] - rho[i] - rh) / (r * r)
     return s, vx - d * dx, vz - d * dz
 
 
@@ -118,7 +157,7 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
     Guard: M = s L + (1 − s) I with s = clip((det L − d_lo)/(d_hi − d_lo), 0, 1), so
     splashed and free-surface particles (det L → 0) fall back to the plain gradient."""
     det = lxx * lzz - lxz * lzx
-    s = min(max((det - prm[DET_LO]) / (prm[DET_HI] - prm[DET_LO]), 0.0), 1.0)
+    s = min(max((det - prm.det_lo) / (prm.det_hi - prm.det_lo), 0.0), 1.0)
     mxx = s * lxx + (1.0 - s)
     mxz = s * lxz
     mzx = s * lzx
@@ -135,13 +174,14 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
 
 
 def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, az, abx, abz):
-    """dρ/dt for every particle and the acceleration of every fluid particle; (abx, abz)
+    """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
+    particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
     coupler's force balance compares with the force on the bodies).
     Parts: ``kernel``, ``pair_fluid`` (fluid-fluid), ``pair_wall`` (fluid-boundary),
     ``finish`` (the correction of the fluid-fluid sums). Boundary pairs keep the plain
     gradient (paper eq. 10), so that their forces are pairwise equal and opposite."""
-    h = prm[H]
+    h = prm.h
     r2max = (SUPPORT * h) ** 2
     for i in prange(x.size):
         fluid_i = kind[i] == FLUID
@@ -198,11 +238,9 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
         if fluid_i:
             a_x, a_z, d = finish(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm)
             ax[i] = a_x + bxx
-            az[i] = a_z + bzz - prm[G]
+            az[i] = a_z + bzz - prm.g
             drho[i] = d
         else:
-            ax[i] = 0.0
-            az[i] = 0.0
             drho[i] = sxx + szz
         abx[i] = cxx
         abz[i] = czz
@@ -210,7 +248,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
 
 SCHEMES = {
     "riemann": {"pair_fluid": riemann_pair, "pair_wall": wall_pair},
-    "classic": {"pair_fluid": classic_diffusive_pair, "pair_wall": classic_pair},
+    "classic": {"pair_fluid": classic_diffusive_pair, "pair_wall": classic_wall_pair},
 }
 CORRECTIONS = {"cspm": finish_cspm, "none": finish_plain}
 _BUILT = {}

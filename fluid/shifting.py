@@ -79,13 +79,31 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
         sz[i] = oz
 
 
+def shift_density_template(x, z, rho, m, kind, nbr, nn, h, sx, sz, drho):
+    """drho: the density change of every fluid particle that its neighbours' and its own
+    shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
+    (boundary particles do not shift). Part: ``kernel``."""
+    for i in prange(x.size):
+        d = 0.0
+        if kind[i] == FLUID:
+            for s in range(nn[i]):
+                j = nbr[i, s]
+                rx = x[i] - x[j]
+                rz = z[i] - z[j]
+                f = kernel(math.sqrt(rx * rx + rz * rz), h)[1]
+                d += m[j] / rho[j] * f * ((sx[i] - sx[j]) * rx + (sz[i] - sz[j]) * rz)
+            d *= rho[i]
+        drho[i] = d
+
+
 _BUILT = {}
 
 
 def build_shift(kernel: str):
-    """The shifting kernel for a smoothing kernel, compiled once."""
+    """The shifting kernels (shift, density change) for a smoothing kernel, compiled once."""
     if kernel not in _BUILT:
-        _BUILT[kernel] = specialise(shift_template, kernel, kernel=KERNELS[kernel])
+        _BUILT[kernel] = (specialise(shift_template, kernel, kernel=KERNELS[kernel]),
+                          specialise(shift_density_template, kernel, kernel=KERNELS[kernel]))
     return _BUILT[kernel]
 
 
@@ -95,8 +113,8 @@ class Shifting:
 
     def __init__(self, strength: float, kernel: str, n: int):
         self.strength = strength
-        self._shift = build_shift(kernel)
-        self.sx, self.sz = np.zeros(n), np.zeros(n)
+        self._shift, self._density = build_shift(kernel)
+        self.sx, self.sz, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
 
     def shifts(self, solver, vmax, dt):
         """The shift (sx, sz) of every particle of ``solver`` for a step dt whose largest
@@ -108,7 +126,11 @@ class Shifting:
         return self.sx, self.sz
 
     def apply(self, solver, vmax, dt):
-        """Move the fluid particles of ``solver`` by their shift."""
+        """Move the fluid particles of ``solver`` by their shift and change their density by
+        the volume the shift gives them."""
         sx, sz = self.shifts(solver, vmax, dt)
-        solver.particles.x += sx
-        solver.particles.z += sz
+        P, s = solver.particles, solver.search
+        self._density(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, sx, sz, self.drho)
+        P.x += sx
+        P.z += sz
+        P.rho += self.drho

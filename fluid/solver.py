@@ -7,6 +7,7 @@ import numpy as np
 
 from . import boundary, eos, geometry, health, integrate, rates
 from .body_forces import build_body_forces
+from .config import FluidConfig
 from .kernels import SUPPORT
 from .neighbours import NeighbourSearch
 from .particles import FLUID, WALL, Particles
@@ -16,8 +17,9 @@ from .shifting import Shifting
 class FluidSolver:
     """Weakly-compressible SPH on a set of water boxes inside fixed walls.
 
-    All arguments are keyword-only and have no defaults here: the scene schema
-    (coupling/schema.py) is where defaults live and are documented.
+    ``config`` holds every number and choice (fluid/config.py; its defaults live in the
+    scene schema, coupling/schema.py); ``blocks`` are the water boxes and ``walls`` the
+    fixed solids (fluid/geometry.py).
 
     ``moving`` lists moving boundaries (a piston, a body). Each provides
     ``kind`` (PISTON or BODY), ``particles(dx, layers) -> (x, z, xr, zr)`` (start
@@ -34,36 +36,31 @@ class FluidSolver:
     called after the velocity kick of every step to relax fluid velocities.
     """
 
-    def __init__(self, *, dx, rho0, c0, c0_factor, depth, h_factor, kernel, scheme, beta_min, correction,
-                 alpha, delta, gravity, wall_alpha, layers, cfl, force_factor, reorder_every,
-                 rho_band, blocks, walls, moving=(), damping=(), domain=None, shifting=0.0, skin=0.0,
-                 wall_rule="mean"):
-        self.dx, self.h, self.kernel, self.scheme, self.correction = dx, h_factor * dx, kernel, scheme, correction
-        self.rho0, self.g, self.wall_alpha = rho0, gravity, wall_alpha
-        self._extrapolate = boundary.extrapolated_pressure(kernel) if wall_rule == "extrapolated" else None
-        self.cfl, self.force_factor, self.reorder_every = cfl, force_factor, reorder_every
+    def __init__(self, config: FluidConfig, *, blocks, walls, moving=(), damping=(), domain=None):
+        self.config = c = config
+        self.dx, self.h, self.kernel = c.dx, c.h, c.kernel
+        self.rho0, self.g = c.rho0, c.gravity
+        self._extrapolate = boundary.extrapolated_pressure(c.kernel) if c.wall_rule == "extrapolated" else None
         self.blocks, self.walls, self.moving, self.damping = blocks, walls, list(moving), list(damping)
-        self.depth = depth if depth else max(b.z1 - b.z0 for b in blocks)
-        self.c0 = c0 if c0 else c0_factor * math.sqrt(gravity * self.depth)
-        self.b = eos.tait_b(rho0, self.c0)
-        self.rho_band = (rho_band[0] * rho0, rho_band[1] * rho0)
-        self.particles = self._layout(layers)
+        self.depth = c.depth if c.depth else max(b.z1 - b.z0 for b in blocks)
+        self.c0 = c.c0 if c.c0 else c.c0_factor * math.sqrt(c.gravity * self.depth)
+        self.b = eos.tait_b(c.rho0, self.c0)
+        self.rho_band = (c.rho_min * c.rho0, c.rho_max * c.rho0)
+        self.particles = self._layout(c.wall_layers)
         self.domain = domain if domain is not None else self._default_domain()
-        self.search = NeighbourSearch(self.domain, self.particles.n, self.h, dx, skin * SUPPORT * self.h)
-        self.prm = np.zeros(rates.N_PARAMS)
-        self.prm[[rates.H, rates.C0, rates.RHO0, rates.G, rates.B, rates.ALPHA, rates.DELTA,
-                  rates.DET_LO, rates.DET_HI, rates.BETA_MIN, rates.WALL_RIEMANN]] = [
-            self.h, self.c0, rho0, gravity, self.b, alpha, delta, 0.3, 0.6, beta_min,
-            float(self._extrapolate is not None)]
-        self._rates = rates.build_rates(scheme, correction, kernel)
-        self._body_forces = build_body_forces(scheme, kernel) if self.moving else None
+        self.search = NeighbourSearch(self.domain, self.particles.n, self.h, c.dx, c.skin * SUPPORT * self.h)
+        self.prm = rates.PairParams(h=self.h, c0=self.c0, rho0=c.rho0, g=c.gravity, b=self.b, alpha=c.alpha,
+                                    delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
+                                    extrapolated=float(self._extrapolate is not None))
+        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel)
+        self._body_forces = build_body_forces(c.scheme, c.kernel) if self.moving else None
         n = self.particles.n
-        self.shifting = Shifting(shifting, kernel, n) if shifting > 0.0 else None
+        self.shifting = Shifting(c.shifting, c.kernel, n) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self.saved = [np.empty(n) for _ in range(2)]
         self.codes = np.zeros(n, np.int8)
-        self.t, self.steps, self.dt = 0.0, 0, 0.0
+        self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
         self.mass0 = self.fluid_mass()
         self._groups = self._group_movers()
         self._update_neighbours()
@@ -120,9 +117,17 @@ class FluidSolver:
         return [(d, np.flatnonzero(np.isin(body, owned[id(d)]))) for d in drivers]
 
     def move_boundaries(self, t):
-        """Put every moving boundary's particles where it is at time t."""
+        """Put every moving boundary's particles where it is at time t; their acceleration
+        (ax, az, for the wall pressure: boundary.py) is the change of their velocity since
+        the last move over the time between."""
+        P, span = self.particles, t - self._moved_at
         for driver, index in self._groups:
-            driver.move(self.particles, index, t)
+            u0, w0 = P.u[index], P.w[index]
+            driver.move(P, index, t)
+            if span > 0.0:
+                self.ax[index] = (P.u[index] - u0) / span
+                self.az[index] = (P.w[index] - w0) / span
+        self._moved_at = t
 
     def observe_boundaries(self, t, dt):
         for driver, _ in self._groups:
@@ -147,9 +152,10 @@ class FluidSolver:
     # --- the step -----------------------------------------------------------------
     def _update_neighbours(self):
         P = self.particles
-        reorder = self.steps % self.reorder_every == 0 and self.steps > 0
+        reorder = self.steps % self.config.reorder_every == 0 and self.steps > 0
         if reorder:
             P.permute(self.search.order)
+            self.ax, self.az = self.ax[self.search.order], self.az[self.search.order]
             self._groups = self._group_movers()
         overflow = self.search.update(P.x, P.z, P.kind, force=reorder)
         if overflow >= 0:
@@ -161,11 +167,11 @@ class FluidSolver:
         P, s = self.particles, self.search
         eos.update_fluid_pressure(P.rho, P.kind, P.p, self.rho0, self.b)
         if self._extrapolate is None:
-            boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b, self.wall_alpha,
-                                   s.support)
+            boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b,
+                                   self.config.wall_alpha, s.support)
         else:
-            self._extrapolate(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.h, self.g, self.rho0,
-                              self.b)
+            self._extrapolate(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.ax, self.az, self.h,
+                              self.g, self.rho0, self.b)
 
     def _evaluate_rates(self):
         P, s = self.particles, self.search
@@ -176,7 +182,8 @@ class FluidSolver:
         """Advance one time step (integrate.py); returns dt. Raises InstabilityError."""
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)
-        dt = integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.cfl, self.force_factor)
+        dt = integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
+                                 self.config.force_factor)
         u0, w0 = self.saved
         integrate.open_step(P.x, P.z, P.u, P.w, P.rho, P.kind, u0, w0, self.drho, self.ax, self.az, dt)
         self.move_boundaries(self.t + 0.5 * dt)
@@ -225,6 +232,7 @@ class FluidSolver:
         for name in ("drho", "ax", "az"):
             getattr(self, name)[:] = state[name]
         self.t, self.steps, self.dt = float(state["t"]), int(state["steps"]), float(state["dt"])
+        self._moved_at = self.t
         for i, s in state["movers"].items():
             self.moving[int(i)].load_state(s)
         self._groups = self._group_movers()

@@ -24,9 +24,9 @@ def tait(rho, rho0, b):
 
 
 def wall_pressure(rho, kind, x, z, h, rho0, b, alpha):
-    """Paper eq. 10-11: p_k = p(α (ρ_k + mean fluid ρ within 2h)/2)."""
-    p = tait(rho, rho0, b)
+    """Paper eq. 10-11: p_k = p(α (ρ_k + mean fluid ρ within 2h)/2); 0 with no fluid within 2h."""
     fluid = kind == 0
+    p = np.where(fluid, tait(rho, rho0, b), 0.0)
     for k in np.flatnonzero(~fluid):
         near = fluid & (np.hypot(x - x[k], z - z[k]) < 2 * h)
         if near.any():
@@ -34,21 +34,24 @@ def wall_pressure(rho, kind, x, z, h, rho0, b, alpha):
     return p
 
 
-def extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern):
-    """Adami et al. 2012 eq. 27, clamped at 0: p_k = max(Σ W (p_i + ρ_i g (z_i − z_k)) / Σ W, 0)
-    over fluid within 2h and then ρ_k = ρ0 (1 + p_k/B)^(1/7), else p(ρ_k); normal n_k = −Σ_j (m_j/ρ0)
+def extrapolated_wall(rho, m, kind, x, z, ax, az, h, g, rho0, b, kern):
+    """Adami et al. 2012 eq. 27, clamped at 0: p_k = max(Σ W (p_i + ρ_i (g − a_k)·(r_k − r_i)) / Σ W, 0)
+    with g = (0, −g), over fluid within 2h, and then ρ_k = ρ0 (1 + p_k/B)^(1/7); 0 with no fluid
+    within 2h (ρ_k kept); normal n_k = −Σ_j (m_j/ρ0)
     ∇_k W_kj over the other boundary particles within 2h, unit where |n_k| h > 0.1, else zero.
     Returns p, ρ (the fluid's unchanged), n_x, n_z."""
-    p = tait(rho, rho0, b)
+    fluid = kind == 0
+    p = np.where(fluid, tait(rho, rho0, b), 0.0)
     rho = rho.copy()
     nx, nz = np.zeros(rho.size), np.zeros(rho.size)
-    fluid = kind == 0
     for k in np.flatnonzero(~fluid):
         r = np.hypot(x - x[k], z - z[k])
         near = fluid & (r < 2 * h)
         if near.any():
             wk = kern(r[near], h)[0]
-            p[k] = max((wk * (p[near] + rho[near] * g * (z[near] - z[k]))).sum() / wk.sum(), 0.0)
+            gx, gz = -ax[k], -g - az[k]
+            step = rho[near] * (gx * (x[k] - x[near]) + gz * (z[k] - z[near]))
+            p[k] = max((wk * (p[near] + step)).sum() / wk.sum(), 0.0)
             rho[k] = rho0 * (1.0 + p[k] / b) ** (1.0 / 7.0)
         solid = ~fluid & (r < 2 * h) & (r > 0)
         dwdr = kern(r[solid], h)[1]
@@ -61,7 +64,7 @@ def extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern):
 def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,
           normals=None):
     """``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
-    extrapolated rule, −2 V_k c0 v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0."""
+    extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0."""
     n = x.size
     drho, ax, az, abx, abz = (np.zeros(n) for _ in range(5))
     for i in range(n):
@@ -92,7 +95,7 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
             vr = (uij * np.array([dx[j], dz[j]])).sum(0)
             mu = h * vr / (r**2 + 0.01 * h * h)
             visc = np.where(vr < 0, -alpha * c0 * mu / (0.5 * (rho[i] + rho[j])), 0.0)
-            mom = -m[j] * (p[i] / rho[i] ** 2 + p[j] / rho[j] ** 2 + visc)
+            mom = -m[j] * (p[i] / rho[i] ** 2 + p[j] / rho[j] ** 2) - m[j] * visc
             cont = rho[i] * vol * uij
             if kind[i] == 0:
                 both = kind[j] == 0
@@ -102,7 +105,7 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
         if normals is not None and kind[i] == 0:
             side = dx[j] * normals[0][j] + dz[j] * normals[1][j]
             v = -(uij * np.array([normals[0][j], normals[1][j]])).sum(0)
-            mom = mom - np.where((kind[j] != 0) & (side > 0) & (v > 0), 2 * vol * c0 * v, 0.0)
+            mom = mom - np.where((kind[j] != 0) & (side > 0) & (v > 0), 2 * vol * np.minimum(6 * v, c0) * v, 0.0)
         fluid_j = kind[j] == 0
         A = (np.where(fluid_j, mom, 0.0) * grad).sum(1)
         Bw = (np.where(fluid_j, 0.0, mom) * grad).sum(1)

@@ -102,8 +102,11 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
     normals = None
     if extrapolated:
-        p_ref, rho_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, h, g, rho0, b, kern)
-        boundary.extrapolated_pressure(kernel)(x, z, rho, m, kind, s.nbr, s.nn, p, nx, nz, h, g, rho0, b)
+        rng = np.random.default_rng(3)                 # the walls' own acceleration (a piston's, a block's)
+        wax, waz = (np.where(kind != 0, rng.uniform(-3.0, 3.0, x.size), 0.0) for _ in range(2))
+        p_ref, rho_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, wax, waz, h, g, rho0, b,
+                                                                     kern)
+        boundary.extrapolated_pressure(kernel)(x, z, rho, m, kind, s.nbr, s.nn, p, nx, nz, wax, waz, h, g, rho0, b)
         np.testing.assert_allclose(rho, rho_ref, rtol=1e-12)          # the walls' density from their pressure
         wet = np.array([kind[k] != 0 and (kind[s.nbr[k, :s.nn[k]]] == 0).any() for k in range(x.size)])
         np.testing.assert_allclose(nx[wet], nx_ref[wet], atol=1e-12)
@@ -117,10 +120,8 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         p_ref = np.where(kind == 0, reference.tait(rho, rho0, b),
                          reference.wall_pressure(rho, kind, x, z, h, rho0, b, 1.0002))
     np.testing.assert_allclose(p, p_ref, rtol=1e-12, atol=1e-9)
-    prm = np.zeros(rates.N_PARAMS)
-    prm[[rates.H, rates.C0, rates.RHO0, rates.G, rates.B, rates.ALPHA, rates.DELTA, rates.DET_LO,
-         rates.DET_HI, rates.BETA_MIN, rates.WALL_RIEMANN]] = [h, c0, rho0, g, b, alpha, delta, 0.3, 0.6, beta_min,
-                                                              float(extrapolated)]
+    prm = rates.PairParams(h=h, c0=c0, rho0=rho0, g=g, b=b, alpha=alpha, delta=delta, det_lo=0.3, det_hi=0.6,
+                           beta_min=beta_min, extrapolated=float(extrapolated))
     drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
     rates.build_rates(scheme, correction, kernel)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, drho, ax,
                                                   az, abx, abz)

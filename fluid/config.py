@@ -1,0 +1,60 @@
+"""The fluid solver's configuration: one validated, frozen object built from a scene's
+``[fluid]`` section (and the time-step and gravity keys of ``[run]``). The scene schema
+(coupling/schema.py) is where the defaults live and are documented; this object only
+holds them and refuses values no solver can run with."""
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class FluidConfig:
+    """Every number and choice the solver is built from (SI units). ``c0 = 0`` and
+    ``depth = 0`` mean c0_factor·√(g·depth) and the tallest water block; ``layers = 0``
+    enough wall rows for a full kernel."""
+
+    dx: float
+    rho0: float
+    c0: float
+    c0_factor: float
+    depth: float
+    kernel: str
+    h_factor: float
+    scheme: str
+    beta_min: float
+    correction: str
+    alpha: float
+    delta: float
+    shifting: float
+    wall_rule: str
+    wall_alpha: float
+    layers: int
+    reorder_every: int
+    skin: float
+    rho_min: float
+    rho_max: float
+    gravity: float
+    cfl: float
+    force_factor: float
+
+    def __post_init__(self):
+        if not 0.0 <= self.beta_min <= 1.0:
+            raise ValueError(f"beta_min: must be within 0..1 (a fraction of c0), got {self.beta_min}")
+        if not self.rho_min < 1.0 < self.rho_max:
+            raise ValueError(f"rho_min must be < 1 < rho_max (fractions of rho0), got {self.rho_min}, {self.rho_max}")
+        if self.dx <= 0.0 or self.h_factor <= 0.0:
+            raise ValueError(f"dx and h_factor must be positive, got {self.dx}, {self.h_factor}")
+
+    @classmethod
+    def from_scene(cls, fluid: dict, run: dict) -> "FluidConfig":
+        """From a checked scene's [fluid] and [run] tables."""
+        keys = {k: fluid[k] for k in cls.__dataclass_fields__ if k in fluid}
+        return cls(**keys, gravity=run["gravity"], cfl=run["cfl"], force_factor=run["force_factor"])
+
+    @property
+    def h(self) -> float:
+        return self.h_factor * self.dx
+
+    @property
+    def wall_layers(self) -> int:
+        """Rows of wall particles: as given, or ⌈2h/dx⌉ (a full kernel of support 2h)."""
+        return self.layers or math.ceil(2 * self.h_factor - 1e-9)
