@@ -43,10 +43,6 @@ absorption = {absorption}
 {gauges}
 """
 
-# The flume cases' fluid settings (cases/*_wave.toml, docs/wavemaker.md): the low-dissipation
-# Riemann solver without CSPM, Wendland kernel, h = 2 dx.
-FLUME_FLUID = {"beta_min": 0.0, "correction": '"none"', "kernel": '"wendland"', "h_factor": 2.0}
-
 # The test wave: the paper's kd = 1.11 (targets.md §1) in d = 0.2 m, L = 1.131 m, H/d = 0.2.
 D, H, T = 0.2, 0.04, 0.949
 
@@ -56,12 +52,12 @@ def flume(folder, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=
     """Write ``folder``/``name``.toml: paddle face at x = 0, water 0..length, depth d, still
     water at z = 0, gauges {name: x}; ``end`` "wall" (reflecting) or "sponge" (a damping zone
     over the last ``sponge`` wavelengths, in front of the wall, σ_max = ``strength``);
-    ``fluid``: [fluid] keys (TOML values as text) over FLUME_FLUID. Returns the path."""
+    ``fluid``: [fluid] keys (TOML values as text) over the defaults. Returns the path."""
     L = LinearWave(H, T, d).L
     zone = (f"[[sponge]]\nx0 = {length - sponge * L}\nx1 = {length}\nstrength = {strength}\n"
             if end == "sponge" else "")
     probes = "\n".join(f'[[probe]]\nname = "{g}"\nkind = "elevation"\nx = {x}\n' for g, x in gauges.items())
-    settings = "\n".join(f"{k} = {v}" for k, v in {**FLUME_FLUID, **(fluid or {})}.items())
+    settings = "\n".join(f"{k} = {v}" for k, v in (fluid or {}).items())
     text = SCENE.format(t_end=t_end, dx=dx, d=d, fluid=settings, length=length, bed=-d, top=0.6 * d, H=H, T=T,
                         absorption=str(absorption).lower(), wavemaker_extra=wavemaker_extra, sponge=zone,
                         gauges=probes)

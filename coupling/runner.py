@@ -138,12 +138,12 @@ class Simulation:
     def summary(self) -> str:
         parts = []
         if self.fluid is not None:
-            f = self.fluid
+            f, c = self.fluid, self.fluid.config
             parts.append(f"{f.n_fluid} fluid + {f.particles.n - f.n_fluid} boundary particles, dx = {f.dx:g} m, "
-                         f"h = {f.h:.4g} m, c0 = {f.c0:.4g} m/s, scheme {f.scheme}"
-                         f"{' (beta_min %g)' % self.scene['fluid']['beta_min'] if f.scheme == 'riemann' else ''}"
-                         f" + {f.correction}, kernel {f.kernel}"
-                         f"{', shifting %g' % f.shifting.strength if f.shifting is not None else ''}")
+                         f"h = {f.h:.4g} m, c0 = {f.c0:.4g} m/s, scheme {c.scheme}"
+                         f"{' (beta_min %g)' % c.beta_min if c.scheme == 'riemann' else ''}"
+                         f" + {c.correction}, kernel {c.kernel}, walls {c.wall_rule}"
+                         f"{', shifting %g' % c.shifting if c.shifting > 0 else ''}")
         if self.solids is not None:
             w = self.solids
             parts.append(f"DEM: {len(w.names)} blocks ({sum(len(s.radii) for s in w.shapes)} spheres), "

@@ -4,7 +4,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .kernels import KERNELS
 from .particles import FLUID
+from .specialise import specialise
 
 OK, NOT_FINITE, DENSITY, OUTSIDE, SPEED, CLUMPING = range(6)
 REASONS = {
@@ -57,3 +59,38 @@ def describe(codes, x, z, u, w, rho, limit=5) -> str:
             for i in idx[:limit])
         lines.append(f"{REASONS[int(code)]}: {idx.size} particle(s): {shown}")
     return "; ".join(lines)
+
+
+def kernel_sums_template(x, z, rho, m, kind, nbr, nn, h, gamma, ksum):
+    """For every fluid particle its kernel sum Γ_i = Σ_j V_j W_ij and its kernel-sum density
+    Σ_j m_j W_ij, self included, over fluid and boundary neighbours. Part: ``kernel``."""
+    w0 = kernel(0.0, h)[0]
+    for i in prange(x.size):
+        g = 0.0
+        s = 0.0
+        if kind[i] == FLUID:
+            g = w0 * m[i] / rho[i]
+            s = w0 * m[i]
+            for k in range(nn[i]):
+                j = nbr[i, k]
+                wij = kernel(math.sqrt((x[i] - x[j]) ** 2 + (z[i] - z[j]) ** 2), h)[0]
+                g += m[j] / rho[j] * wij
+                s += m[j] * wij
+        gamma[i] = g
+        ksum[i] = s
+
+
+_BUILT = {}
+
+
+def density_consistency(solver) -> float:
+    """The median over interior fluid particles (Γ_i ≥ 0.99: a full kernel) of
+    |Σ_j m_j W_ij / ρ_i − 1|: 0 where the particles are spread as their densities say
+    (docs/fluid.md, Particle shifting)."""
+    if solver.kernel not in _BUILT:
+        _BUILT[solver.kernel] = specialise(kernel_sums_template, solver.kernel, kernel=KERNELS[solver.kernel])
+    P, s = solver.particles, solver.search
+    gamma, ksum = np.empty(P.n), np.empty(P.n)
+    _BUILT[solver.kernel](P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, gamma, ksum)
+    inner = (P.kind == FLUID) & (gamma >= 0.99)
+    return float(np.median(np.abs(ksum[inner] / P.rho[inner] - 1.0)))

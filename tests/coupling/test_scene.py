@@ -20,8 +20,7 @@ def _run(tmp_path, scene_path, *extra):
                                           "(did you mean 'tank'?)"),
     (("x1 = 0.4\nz0 = 0.0\nz1 = 0.2", "x1 = 0.6\nz0 = 0.0\nz1 = 0.2"), "[[fluid.block]] #1: water outside the walls"),
     (("[output]", "[outptu]"), "unknown section [outptu] (did you mean 'output'?)"),
-    (("dx = 0.04", 'dx = 0.04\nwall_rule = "extrapolated"\nshifting = 1.0'),
-     '[fluid] wall_rule = "extrapolated" with shifting = 1: together they spread the water out'),
+    (("dx = 0.04", "dx = 0.04\nbeta_min = 1.5"), "[fluid] beta_min: must be within 0..1 (a fraction of c0), got 1.5"),
 ])
 def test_bad_scene_exits_2_with_message_and_no_file(tmp_path, capsys, edit, expect):
     path = write_tank(tmp_path)
@@ -53,3 +52,20 @@ def test_docs_scene_md_is_generated_from_the_schema():
     from coupling.schema import markdown
 
     assert Path("docs/scene.md").read_text() == markdown() + "\n", "run: python -m coupling.schema > docs/scene.md"
+
+
+NUMERICS = {"kernel", "h_factor", "scheme", "beta_min", "correction", "alpha", "delta", "shifting", "wall_rule",
+            "wall_alpha", "layers", "reorder_every", "skin", "c0", "c0_factor"}
+
+
+def test_every_case_uses_the_default_fluid_numerics():
+    """A case sets its geometry, spacing, depth and physics; the numerics are the [fluid]
+    defaults, right for every case (docs/fluid.md), so no case file sets one."""
+    import tomllib
+    from pathlib import Path
+
+    cases = sorted(Path("cases").rglob("*.toml"))
+    assert len(cases) >= 10
+    for path in cases:
+        fluid = tomllib.loads(path.read_text()).get("fluid", {})
+        assert not NUMERICS & set(fluid), (path, NUMERICS & set(fluid))

@@ -5,7 +5,7 @@ that never lets water through or behind it (at the largest stroke: tests/test_st
 
 The test wave keeps the paper's kd = 1.11 (targets.md §1) in d = 0.2 m: T = 0.949 s,
 L = 1.131 m, H = 0.04 m (H/d = 0.2, a little steeper than the paper's 0.16), at
-dx = 0.016 m (d/dx = 12.5, H/dx = 2.5), with the flume cases' fluid settings (coupling/flume.py: FLUME_FLUID).
+dx = 0.016 m (d/dx = 12.5, H/dx = 2.5), with the [fluid] defaults.
 Every run checks, after every step, that no fluid particle reaches the paddle's first row
 of particles (dx/2 behind its face).
 """
@@ -142,17 +142,15 @@ def test_standing_wave_envelope_at_antinode_and_node(absorbing):
 
 
 def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):
-    """With the wall pressure extrapolated from the fluid (fluid.wall_rule = "extrapolated",
+    """With the wall pressure extrapolated from the fluid (the default wall rule,
     fluid/boundary.py) the node nearest the wall, fitted to the first-harmonic amplitude of
     seven gauges 2 dx apart about 3L/4 over the last 6 periods, is within 0.75 dx (1 % of
     L) of L/4 from the wall, as in linear theory; the a_1 left there is under 0.1 H.
-    Measured: -0.002 dx (+0.45 dx without the rule's Riemann term against the wall); with
-    the paper's mean-density rule (eq. 11) -0.82 dx, toward the paddle, and -1.5 dx in the
-    paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
+    With the paper's mean-density rule (eq. 11) it was -0.82 dx, toward the paddle, and
+    -1.5 dx in the paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
     gauges = {f"n{k}": 0.75 * L + 2 * k * DX for k in range(-3, 4)}
     periods = RETURN / T + 10
-    path = flume(tmp_path, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T, gauges=gauges, end="wall",
-                 fluid={"wall_rule": '"extrapolated"'})
+    path = flume(tmp_path, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T, gauges=gauges, end="wall")
     series, _, gap, _, dx = run_flume(path)
     a1 = [harmonics(*series[name], T, 2, (periods - 6) * T)[1][0] for name in gauges]
     x_node, rest = node_position(list(gauges.values()), a1)
