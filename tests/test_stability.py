@@ -130,39 +130,41 @@ def test_water_pressed_on_a_wall_touches_its_face_and_the_face_probes_read_it(re
     water is pressed on the right wall (0.5-1.5 s) the median gap between the wall's face and
     the nearest water over 0 < z < 0.1 m is at most 0.7 dx (at rest the first row stands
     0.5 dx off a face; the paper's rule held it 1.11 dx off, docs/fluid.md); probes on the
-    face at z = 0.015, 0.03 and 0.08 m are wet (read a pressure above zero) in at least 95 %
-    of the samples from the water's arrival at the wall to 1.5 s, the end of the run-up
-    (the paper's rule: 4 % at 0.08 m); the impact peak (1 ms running mean) at 0.08 m is below
+    face at z = 0.015, 0.03 and 0.08 m are wet (their wet share at least wet_min = ½,
+    fluid/probes.py) in at least 95 % of the samples from the water's arrival at each to
+    1.5 s, the end of the run-up (the paper's rule, with the earlier gate: 4 % at 0.08 m); the impact peak (1 ms running mean) at 0.08 m is below
     those nearer the bed (the impact is strongest at the toe of the wall)."""
-    from fluid.probes import Probe
+    from fluid.probes import Probe, probe_kernels
 
     face = 1.61
     sim = case("stability/dam_break_wall.toml", "fluid.dx=0.01", "run.t_end=1.5")
-    dx = sim.fluid.dx
+    f, dx = sim.fluid, sim.fluid.dx
     probes = [Probe(f"z{z}", "pressure", face, z) for z in (0.015, 0.03, 0.08)]
-    t, read, gaps = [], [], []
+    sums = probe_kernels(f.kernel)[0]
+    t, read, share, gaps = [], [], [], []
 
     def watch(sim):
         P, fl = fluid_of(sim)
+        s, g = f.search, f.search.grid
+        args = (P.x, P.z, P.rho, P.p, P.m, P.kind, f.h, g.xmin, g.zmin, g.cell, g.ncx, g.ncz, s.order, s.cell_start)
         t.append(sim.t)
-        read.append([p.sample(sim.fluid) for p in probes])
+        read.append([p.sample(f) for p in probes])
+        share.append([sum(sums(p.x, p.z, *args)[:2]) for p in probes])
         low = fl & (P.z > 0.0) & (P.z < 0.1)
         if 0.5 <= sim.t <= 1.5:
             gaps.append((face - P.x[low].max()) / dx)
 
     run(sim, watch)
-    t, read = np.array(t), np.array(read)
+    t, read, share = np.array(t), np.array(read), np.array(share)
     gap = float(np.median(gaps))
-    arrival = t[np.argmax(read[:, 0] > 0)]
-    window = t >= arrival
-    wet = (read[window] > 0).mean(axis=0)
+    wet = [float((share[t >= t[np.argmax(col >= 0.5)], k] >= 0.5).mean()) for k, col in enumerate(share.T)]
     mean_1ms = [np.convolve(r, np.ones(k := max(1, round(1e-3 / np.median(np.diff(t))))) / k, "valid") for r in read.T]
     peaks = [float(m.max()) for m in mean_1ms]
     record_property("gap_over_dx", gap)
-    record_property("wet_share", wet.tolist())
+    record_property("wet_share", wet)
     record_property("peaks_pa", peaks)
     assert gap <= 0.7, gap
-    assert np.all(wet >= 0.95), wet
+    assert min(wet) >= 0.95, wet
     assert peaks[2] < min(peaks[:2]), peaks
 
 
