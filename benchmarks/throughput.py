@@ -1,6 +1,7 @@
 """Particle-steps per second of the fluid solver (particles × steps / wall s, after the
-numba compile) for each scheme at about 40,000 particles, with 1 and 2 threads, and the
-same with and without the neighbour table's skin on the paper's wave flume at dx = 0.01 m.
+numba compile) for each scheme at about 40,000 particles, with 1 and 2 threads; the
+breakwater with the defaults and with the paper's wall rule; and the paper's wave flume
+at dx = 0.01 m with and without the neighbour table's skin.
 
     python benchmarks/throughput.py            # writes benchmarks/results/throughput.md
 
@@ -47,6 +48,19 @@ FLUME = Path(__file__).resolve().parents[1] / "cases" / "standing_wave.toml"   #
 SKINS = (0.0, 0.1)
 
 
+def time_alternating(sims, steps, batch):
+    """Wall seconds each simulation of ``sims`` takes for ``steps`` steps, timed in alternating
+    batches (so that a machine shared with other jobs slows them alike)."""
+    wall = dict.fromkeys(sims, 0.0)
+    for _ in range(steps // batch):
+        for key, sim in sims.items():
+            t0 = time.perf_counter()
+            for _ in range(batch):
+                sim.step()
+            wall[key] += time.perf_counter() - t0
+    return wall
+
+
 def measure_skins(threads, warm=100, steps=200, batch=20):
     """ms per step of the flume with each skin, timed in alternating batches (so that a
     machine shared with other jobs slows both alike); also the table builds per step."""
@@ -55,16 +69,28 @@ def measure_skins(threads, warm=100, steps=200, batch=20):
     for sim in sims.values():
         for _ in range(warm):
             sim.step()
-    wall = dict.fromkeys(SKINS, 0.0)
     builds = {k: sim.fluid.search.builds for k, sim in sims.items()}
-    for _ in range(steps // batch):
-        for k, sim in sims.items():
-            t0 = time.perf_counter()
-            for _ in range(batch):
-                sim.step()
-            wall[k] += time.perf_counter() - t0
+    wall = time_alternating(sims, steps, batch)
     return [(k, sims[k].fluid.particles.n, 1e3 * wall[k] / steps, (sims[k].fluid.search.builds - builds[k]) / steps)
             for k in SKINS]
+
+
+BREAKWATER = Path(__file__).resolve().parents[1] / "cases" / "breakwater.toml"
+WALL_RULES = ("extrapolated", "mean")
+
+
+def measure_breakwater(threads, warm=50, steps=200, batch=20):
+    """ms per coupled step of the breakwater at dx = 0.02 m (fluid and DEM blocks) with the
+    defaults and with only the wall rule switched to the paper's (the flume settings the
+    breakwater carried before they became the defaults), timed in alternating batches."""
+    numba.set_num_threads(threads)
+    sims = {r: Simulation(load_scene(BREAKWATER, ["fluid.dx=0.02", f'fluid.wall_rule="{r}"']), str(BREAKWATER))
+            for r in WALL_RULES}
+    for sim in sims.values():
+        for _ in range(warm):
+            sim.step()
+    wall = time_alternating(sims, steps, batch)
+    return [(r, sims[r].fluid.particles.n, 1e3 * wall[r] / steps) for r in WALL_RULES]
 
 
 COLD = ("import time; t = time.perf_counter()\n"
@@ -94,6 +120,9 @@ def main():
             rows.append((scheme, correction, threads, n, nf, rate, first))
             print(f"{scheme:8s} {correction:5s} threads={threads}: {rate / 1e6:.2f} M particle-steps/s "
                   f"({n} particles, first step incl. compile/cache load {first:.1f} s)", flush=True)
+    breakwater = measure_breakwater(2)
+    for r, n, ms in breakwater:
+        print(f"breakwater wall_rule {r}: {ms:.1f} ms/step", flush=True)
     skins = measure_skins(2)
     for k, n, ms, per in skins:
         print(f"flume skin {k}: {ms:.1f} ms/step, {per:.2f} builds/step", flush=True)
@@ -122,6 +151,13 @@ def main():
               "| skin (of 2h) | particles | ms per step | table builds per step | M particle-steps/s |",
               "|---|---|---|---|---|"]
     lines += [f"| {k:g} | {n} | {ms:.1f} | {per:.2f} | {n / ms / 1e3:.2f} |" for k, n, ms, per in skins]
+    lines += ["", "## The breakwater with the defaults", "",
+              "cases/breakwater.toml at dx = 0.02 m (fluid and 11 DEM blocks, coupled), 2 threads, 200 steps after 50 "
+              "from rest, timed in alternating batches of 20: the defaults (Wendland h = 2 dx, no CSPM, β_min = 0, "
+              "shifting carried in continuity, the extrapolated wall) against the same with the paper's wall rule, "
+              "the flume settings the case carried before they became the defaults.", "",
+              "| wall rule | particles | ms per step | M particle-steps/s |", "|---|---|---|---|"]
+    lines += [f"| {r} | {n} | {ms:.1f} | {n / ms / 1e3:.2f} |" for r, n, ms in breakwater]
     lines += ["", "With the skin the table is rebuilt at the reorders (every 20 steps) while the water moves "
               "slowly; under breaking waves it is more often (half the skin is 2 mm here: at 2 m/s and dt = 0.18 ms, "
               "every 5-6 steps).", ""]

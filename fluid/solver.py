@@ -1,6 +1,7 @@
 """The assembled fluid solver: particles, neighbour search, the specialised rates
 kernel and the two-stage step, with a health check after every step."""
 import math
+from collections.abc import Sequence
 from dataclasses import fields
 
 import numpy as np
@@ -9,6 +10,7 @@ from . import boundary, eos, geometry, health, integrate, rates
 from .body_forces import build_body_forces
 from .config import FluidConfig
 from .kernels import SUPPORT
+from .moving import MovingBoundary, driver_of
 from .neighbours import NeighbourSearch
 from .particles import FLUID, WALL, Particles
 from .shifting import Shifting
@@ -21,22 +23,16 @@ class FluidSolver:
     scene schema, coupling/schema.py); ``blocks`` are the water boxes and ``walls`` the
     fixed solids (fluid/geometry.py).
 
-    ``moving`` lists moving boundaries (a piston, a body). Each provides
-    ``kind`` (PISTON or BODY), ``particles(dx, layers) -> (x, z, xr, zr)`` (start
-    positions and positions in its own frame), ``contains(x, z)`` (inside its solid)
-    and ``move(particles, index, t)``, which sets x, z, u, w of its particles ``index``
-    for time t; it is called at the half step and at the end of every step. The i-th
-    entry owns the particles whose ``body`` is i. Entries that name a ``batch`` object
-    are moved together by ``batch.move(particles, index, t)`` (``particles.body[index]``
-    tells whose each particle is). A mover or batch with an ``observe(solver, t, dt)``
-    method is called after the rates at the half step (the coupler reads the fluid's
-    forces there and steps the DEM).
+    ``moving`` lists moving boundaries (a piston, the blocks), each a ``MovingBoundary``
+    (fluid/moving.py); the i-th entry owns the particles whose ``body`` is i, and each
+    driver moves the particles of every entry it drives.
 
     ``damping`` lists damping zones (sponges): each provides ``apply(particles, dt)``,
     called after the velocity kick of every step to relax fluid velocities.
     """
 
-    def __init__(self, config: FluidConfig, *, blocks, walls, moving=(), damping=(), domain=None):
+    def __init__(self, config: FluidConfig, *, blocks, walls, moving: Sequence[MovingBoundary] = (), damping=(),
+                 domain=None):
         self.config = c = config
         self.dx, self.h, self.kernel = c.dx, c.h, c.kernel
         self.rho0, self.g = c.rho0, c.gravity
@@ -108,7 +104,7 @@ class FluidSolver:
         """(driver, indices of its particles): each mover, or each batch of movers."""
         drivers, owned = [], {}
         for i, mover in enumerate(self.moving):
-            d = getattr(mover, "batch", mover)
+            d = driver_of(mover)
             if id(d) not in owned:
                 drivers.append(d)
                 owned[id(d)] = []

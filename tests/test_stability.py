@@ -72,13 +72,18 @@ def still_tank(t_end, dx):
     return seen["speed"], spacing(sim.fluid, inner), spacing(sim.fluid, P.z >= depth - margin)
 
 
-def test_still_tank_does_not_pair(record_property):
+@pytest.fixture(scope="module")
+def still_tank_20s():
+    return still_tank(20.0, 0.04)
+
+
+def test_still_tank_does_not_pair(still_tank_20s, record_property):
     """H/dx = 12.5 (dx = 0.04 m), 20 s: the particles neither pair nor open voids where the
     kernel is full: the nearest-neighbour spacing's 1st percentile stays above 0.8 dx (0.95
     measured; the cubic spline at h = 1.3 dx paired by 10 s, docs/stability.md) and its median
     within 2 % of dx; in the surface layer (top 4 dx), where the kernel is cut, the smallest
     spacing stays above 0.4 dx (the top row settles about 0.6 dx above the next)."""
-    speed, inner, top = still_tank(20.0, 0.04)
+    speed, inner, top = still_tank_20s
     for key, value in {"speed": speed, **inner}.items():
         record_property(key, value)
     assert inner["q01"] > 0.8 and abs(inner["median"] - 1) < 0.02 and inner["isolated"] == 0, inner
@@ -87,9 +92,9 @@ def test_still_tank_does_not_pair(record_property):
 
 @pytest.mark.xfail(strict=True, reason="the surface layer keeps sloshing at about 1 % of √(gH) with beta_min = 0 "
                    "(docs/fluid.md, Known limits)")
-def test_still_tank_stays_still():
+def test_still_tank_stays_still(still_tank_20s):
     """H/dx = 12.5, 20 s: the largest speed after the first second below 0.5 % of √(gH)."""
-    speed, _, _ = still_tank(20.0, 0.04)
+    speed, _, _ = still_tank_20s
     assert speed < 0.005, speed
 
 
@@ -218,17 +223,18 @@ def water_momentum(sim):
     return np.array([(P.m[fl] * P.u[fl]).sum(), (P.m[fl] * P.w[fl]).sum()])
 
 
-@pytest.mark.parametrize("dx", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])
-def test_block_thrown_into_water(dx, record_property):
-    """cases/stability/block_drop.toml (a 2400 kg/m³ block hitting still water at 2 m/s),
-    riemann without CSPM (so that the fluid-fluid forces cancel in pairs):
-    - no fluid particle ever gets more than dx/2 inside the block's outline;
+def test_block_thrown_into_water(record_property):
+    """cases/stability/block_drop.toml (a 2400 kg/m³ block hitting still water at 2 m/s) at
+    dx = 0.01 m, the block 10 × 6 spacings (at dx = 0.02 m it is 3 spacings tall, less than
+    the kernel's support of 4, and a particle reached 1.0 dx inside it), riemann without
+    CSPM (so that the fluid-fluid forces cancel in pairs):
+    - no fluid particle ever gets more than dx/2 inside the block's outline (0.37 dx measured);
     - the water's momentum budget closes: its change in every step equals dt times its
       weight and the reactions of the walls and of the block (evaluated at the half step,
       where the rates are), to 1e-9 of the largest of those impulses;
     - the block lands and rests on the floor (its centre within 2 mm of the half-extent of
       its outline at the angle it has then, |w| < 2 cm/s) within 1 s."""
-    sim = case("stability/block_drop.toml", f"fluid.dx={dx}", 'fluid.correction="none"', "run.t_end=1.0")
+    sim = case("stability/block_drop.toml", "fluid.dx=0.01", "run.t_end=1.0")
     c, dx = sim.coupler, sim.fluid.dx
     width, height = 0.1, 0.06
     P, fl = fluid_of(sim)

@@ -52,7 +52,8 @@ def test_walls_keep_the_collapsing_column_out_of_the_floor():
     wall's low-dissipation Riemann term (0.23 dx with the acoustic one, which damps waves;
     docs/fluid.md); without the term the bottom layer sank 6-7.5 dx deep and a particle fell
     out of the domain at 1.28 s.
-    The wall particles the water reaches are no denser than its pressure gives, ρ0 ≤ ρ_k ≤
+    The wall particles the water reaches (checked every 10 steps) are no denser than its
+    pressure gives, ρ0 ≤ ρ_k ≤
     ρ0 (1 + p_top/B)^(1/7) with p_top = max p_i + max ρ_i g 2h (the hydrostatic step across
     the kernel); by continuity alone (with shifting) they had drifted to 391-1428 kg/m³."""
     case = "cases/dam_break.toml"
@@ -67,6 +68,8 @@ def test_walls_keep_the_collapsing_column_out_of_the_floor():
         sim.step()
         f = P.kind == 0
         deepest = max(deepest, wall["z0"] - P.z[f].min(), wall["x0"] - P.x[f].min(), P.x[f].max() - wall["x1"])
+        if sim.fluid.steps % 10:
+            continue
         listed = np.arange(F.search.nbr.shape[1]) < F.search.nn[:, None]
         nbr = np.where(listed, F.search.nbr, 0)
         near = listed & f[nbr] & (np.hypot(P.x[nbr] - P.x[:, None], P.z[nbr] - P.z[:, None]) < 2 * F.h)

@@ -258,7 +258,8 @@ def test_a_scene_with_wavemaker_builds_one_piston(tmp_path):
     (piston,) = sim.fluid.moving
     assert isinstance(piston, Piston) and len(sim.fluid.damping) == 1
     P = sim.fluid.particles
-    assert (P.kind == PISTON).sum() == 3 * (round(0.75 / 0.05) + 3)  # 3 rows from 3 dx under the bed to 1.5 d
+    rows = sim.fluid.config.wall_layers                               # ⌈2h/dx⌉ = 4 with h = 2 dx
+    assert (P.kind == PISTON).sum() == rows * (round(0.75 / 0.05) + rows)  # from `rows` dx under the bed to 1.5 d
     assert P.x[P.kind == FLUID].min() > 0.5                         # no water behind the face
     sim.step()
     assert np.isfinite(piston.eta_m) and piston.eta_m == pytest.approx(0.0, abs=0.05)
