@@ -154,9 +154,10 @@ SCHEMA = {
         "x": Key(float, REQUIRED, "m", "x of the point or gauge", kinds=("pressure", "elevation")),
         "z": Key(float, REQUIRED, "m", "z of the point (pressure) or of the bed (front; default: "
                  "the bottom of the lowest water block)", kinds=("pressure", "front")),
-        "wet_min": Key(float, 0.5, "", "the point reads 0 (atmospheric) unless water covers at least this "
-                       "share of the kernel outside solids (1 under water, also on a wall face; 1/2 on the "
-                       "free surface); 0 reads any fluid in reach", low=0.0, kinds=("pressure",)),
+        "wet_min": Key(float, 0.5, "", "the point reads 0 (atmospheric) unless the water and the wall particles "
+                       "it presses on cover at least this share of the kernel (1 under water, also on a wall "
+                       "face or in a corner; 1/2 on the free surface); 0 reads any fluid in reach", low=0.0,
+                       kinds=("pressure",)),
     }),
     "wavemaker": Section(doc="A piston wavemaker (fluid/wavemaker.py, docs/wavemaker.md): regular waves by "
                          "linear theory (paper eq. 23-24), with active absorption (eq. 25); absent means no "
