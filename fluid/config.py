@@ -1,7 +1,7 @@
 """The fluid solver's configuration: one validated, frozen object built from a scene's
 ``[fluid]`` section (and the time-step and gravity keys of ``[run]``). The scene schema
 (coupling/schema.py) is where the defaults live and are documented; this object only
-holds them and refuses values no solver can run with."""
+holds them and refuses the combinations the schema's per-key checks cannot see."""
 import math
 from dataclasses import dataclass
 
@@ -41,8 +41,6 @@ class FluidConfig:
             raise ValueError(f"beta_min: must be within 0..1 (a fraction of c0), got {self.beta_min}")
         if not self.rho_min < 1.0 < self.rho_max:
             raise ValueError(f"rho_min must be < 1 < rho_max (fractions of rho0), got {self.rho_min}, {self.rho_max}")
-        if self.dx <= 0.0 or self.h_factor <= 0.0:
-            raise ValueError(f"dx and h_factor must be positive, got {self.dx}, {self.h_factor}")
 
     @classmethod
     def from_scene(cls, fluid: dict, run: dict) -> "FluidConfig":
