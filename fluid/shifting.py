@@ -27,14 +27,14 @@ from .kernels import KERNELS
 from .particles import FLUID
 from .specialise import specialise
 
-R_TENSILE, N_TENSILE = 0.2, 4   # the tensile term (its power written out as q2 * q2 in the loop)
+R_TENSILE, N_TENSILE = 0.2, 4
 SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
 
 
 def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
     """sx, sz: the shift of every fluid particle (0 for the others). Parts: ``kernel``."""
-    inv_w_dx = 1.0 / kernel(dx, h)[0]
+    w_dx = kernel(dx, h)[0]
     w_0 = kernel(0.0, h)[0]
     cap = CAP * dx
     for i in prange(x.size):
@@ -54,9 +54,8 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
                 wij, f = kernel(r, h)
                 v = m[j] / rho[j]
                 gamma += v * wij
-                q = wij * inv_w_dx
-                q2 = q * q
-                t = v * f * (1.0 + R_TENSILE * q2 * q2)
+                q = wij / w_dx
+                t = v * f * (1.0 + R_TENSILE * q ** N_TENSILE)
                 gx += t * rx
                 gz += t * rz
                 nx += v * f * rx
