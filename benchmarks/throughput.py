@@ -151,16 +151,16 @@ def main():
               "| skin (of 2h) | particles | ms per step | table builds per step | M particle-steps/s |",
               "|---|---|---|---|---|"]
     lines += [f"| {k:g} | {n} | {ms:.1f} | {per:.2f} | {n / ms / 1e3:.2f} |" for k, n, ms, per in skins]
-    lines += ["", "## The breakwater with the defaults", "",
+    lines += ["", "With the skin the table is rebuilt at the reorders (every 20 steps) while the water moves "
+              "slowly; under breaking waves it is more often (half the skin is 2 mm here: at 2 m/s and dt = 0.18 ms, "
+              "every 5-6 steps).", ""]
+    lines += ["## The breakwater with the defaults", "",
               "cases/breakwater.toml at dx = 0.02 m (fluid and 11 DEM blocks, coupled), 2 threads, 200 steps after 50 "
               "from rest, timed in alternating batches of 20: the defaults (Wendland h = 2 dx, no CSPM, β_min = 0, "
               "shifting carried in continuity, the extrapolated wall) against the same with the paper's wall rule, "
               "the flume settings the case carried before they became the defaults.", "",
               "| wall rule | particles | ms per step | M particle-steps/s |", "|---|---|---|---|"]
-    lines += [f"| {r} | {n} | {ms:.1f} | {n / ms / 1e3:.2f} |" for r, n, ms in breakwater]
-    lines += ["", "With the skin the table is rebuilt at the reorders (every 20 steps) while the water moves "
-              "slowly; under breaking waves it is more often (half the skin is 2 mm here: at 2 m/s and dt = 0.18 ms, "
-              "every 5-6 steps).", ""]
+    lines += [f"| {r} | {n} | {ms:.1f} | {n / ms / 1e3:.2f} |" for r, n, ms in breakwater] + [""]
     out = Path(__file__).resolve().parent / "results" / "throughput.md"
     out.write_text("\n".join(lines))
     print(f"wrote {out}")
