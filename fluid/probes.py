@@ -109,12 +109,22 @@ class Probe:
     def __init__(self, name, kind, x=None, z=None, wet_min=0.5):
         self.name, self.kind, self.x, self.z, self.wet_min = name, kind, x, z, wet_min
 
-    def sample(self, solver) -> float:
-        s = solver.search
-        g = s.grid
-        P = solver.particles
-        args = (P.x, P.z, P.rho, P.p, P.m, P.kind, solver.h, g.xmin, g.zmin, g.cell, g.ncx, g.ncz,
+    @staticmethod
+    def _state(solver):
+        """The particle arrays and cell lists the probe kernels read."""
+        s, g, P = solver.search, solver.search.grid, solver.particles
+        return (P.x, P.z, P.rho, P.p, P.m, P.kind, solver.h, g.xmin, g.zmin, g.cell, g.ncx, g.ncz,
                 s.order, s.cell_start)
+
+    def wet_share(self, solver) -> float:
+        """The share of a pressure probe's kernel that the water and the boundary particles it
+        presses on cover, Σ V_j W over both (compared with ``wet_min``)."""
+        vol, pressed, _ = probe_kernels(solver.kernel)[0](self.x, self.z, *self._state(solver))
+        return vol + pressed
+
+    def sample(self, solver) -> float:
+        s, g, P = solver.search, solver.search.grid, solver.particles
+        args = self._state(solver)
         sums, surface = probe_kernels(solver.kernel)
         if self.kind == "pressure":
             vol, pressed, pres = sums(self.x, self.z, *args)

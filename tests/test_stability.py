@@ -139,22 +139,19 @@ def test_water_pressed_on_a_wall_touches_its_face_and_the_face_probes_read_it(re
     fluid/probes.py) in at least 95 % of the samples from the water's arrival at each to
     1.5 s, the end of the run-up (the paper's rule, with the earlier gate: 4 % at 0.08 m); the impact peak (1 ms running mean) at 0.08 m is below
     those nearer the bed (the impact is strongest at the toe of the wall)."""
-    from fluid.probes import Probe, probe_kernels
+    from fluid.probes import Probe
 
     face = 1.61
     sim = case("stability/dam_break_wall.toml", "fluid.dx=0.01", "run.t_end=1.5")
     f, dx = sim.fluid, sim.fluid.dx
     probes = [Probe(f"z{z}", "pressure", face, z) for z in (0.015, 0.03, 0.08)]
-    sums = probe_kernels(f.kernel)[0]
     t, read, share, gaps = [], [], [], []
 
     def watch(sim):
         P, fl = fluid_of(sim)
-        s, g = f.search, f.search.grid
-        args = (P.x, P.z, P.rho, P.p, P.m, P.kind, f.h, g.xmin, g.zmin, g.cell, g.ncx, g.ncz, s.order, s.cell_start)
         t.append(sim.t)
         read.append([p.sample(f) for p in probes])
-        share.append([sum(sums(p.x, p.z, *args)[:2]) for p in probes])
+        share.append([p.wet_share(f) for p in probes])
         low = fl & (P.z > 0.0) & (P.z < 0.1)
         if 0.5 <= sim.t <= 1.5:
             gaps.append((face - P.x[low].max()) / dx)

@@ -43,16 +43,13 @@ def test_pressure_probe_wet_share_on_a_face_on_the_surface_and_above():
     presses on) is 1 in the water and on a submerged wall face, ½ on the free surface; a
     point 1.5 h above the surface, where only the top rows are in reach, reads 0 by default
     and the top rows' pressure with wet_min = 0."""
-    from fluid.probes import Probe, probe_kernels
+    from fluid.probes import Probe
 
     scene = load_scene(CASE)
     sim = Simulation(scene, CASE)
-    f, P, s = sim.fluid, sim.fluid.particles, sim.fluid.search
+    f = sim.fluid
     H = 0.5
-    sums = probe_kernels(f.kernel)[0]
-    args = (P.x, P.z, P.rho, P.p, P.m, P.kind, f.h, s.grid.xmin, s.grid.zmin, s.grid.cell, s.grid.ncx, s.grid.ncz,
-            s.order, s.cell_start)
-    wet = {(x, z): sum(sums(x, z, *args)[:2]) for x, z in ((0.5, 0.25), (0.0, 0.25), (0.5, H))}
+    wet = {(x, z): Probe("p", "pressure", x, z).wet_share(f) for x, z in ((0.5, 0.25), (0.0, 0.25), (0.5, H))}
     assert wet[0.5, 0.25] == pytest.approx(1.0, abs=0.01)
     assert wet[0.0, 0.25] == pytest.approx(1.0, abs=0.02)
     assert wet[0.5, H] == pytest.approx(0.5, abs=0.05)
