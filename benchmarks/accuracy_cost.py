@@ -1,4 +1,4 @@
-"""Accuracy against cost (issue 7): every case with a known reference, over a ladder of
+"""Accuracy against cost: every case with a known reference, over a ladder of
 resolutions and the fluid scheme options; records error, wall time, particles and steps.
 Writes docs/accuracy-cost.md, docs/accuracy-cost.png (error against wall time, Pareto
 front), docs/accuracy-convergence.png (error against spacing, observed order) and
@@ -9,7 +9,7 @@ benchmarks/results/accuracy_cost.csv.
     python benchmarks/accuracy_cost.py --cases dam_break,dem_sliding
     sphdem bench accuracy [the same options]
 
-Cases and errors (references: ../shared/reference/targets.md):
+Cases and errors (references: docs/references.md):
 - hydrostatic: cases/hydrostatic_tank.toml to t = 1 s; |p̄/ρg(H − z) − 1| at the bottom
   probe, p̄ its mean over 0.5 ≤ t ≤ 1 s; also the largest speed / √(gH) over that window.
 - dam_break: cases/dam_break.toml to T = t √(2g/a) = 3.1; RMS of Z/Z_exp − 1 at Martin &
@@ -53,6 +53,7 @@ from coupling.flume import D as FLUME_D, H as FLUME_H, T as FLUME_T, return_time
 from coupling.runner import Simulation  # noqa: E402
 from coupling.scene import load_scene  # noqa: E402
 from coupling.waves import analyse  # noqa: E402
+from fluid.errors import Unstable  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
 SCHEMES = {"riemann+cspm": ("riemann", "cspm"), "riemann": ("riemann", "none"), "classic": ("classic", "none")}
@@ -103,7 +104,7 @@ def stepped(sim, t_end, sample, every=5):
             sim.step()
             if sim.steps % every == 0:
                 rows.append((sim.t, *sample(sim)))
-    except sim.instabilities():
+    except Unstable:
         status = f"unstable at t = {sim.t:.3g} s"
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     sim.close()
@@ -259,7 +260,7 @@ READING = {
                    "Riemann runs). Over a long time the cubic runs pair up (docs/stability.md).",
     "dam_break": "The front against Martin & Moyce is closest at dx = 0.02 m for every option (4-7 % RMS) and then "
                  "moves ahead of the experiment as dx falls (8-12 % at dx = 0.005 m, as PySPH's WCSPH does: "
-                 "targets.md §3), so the cheapest good run is a coarse one: classic/cubic at dx = 0.02 m (0.7 s, "
+                 "references.md §3), so the cheapest good run is a coarse one: classic/cubic at dx = 0.02 m (0.7 s, "
                  "4.0 %). The front speed, a quantity the scheme converges in, falls to within 1.6-4 % of the "
                  "experiment's at dx = 0.005 m at order 1 (riemann+CSPM/cubic closest); the Wendland kernel "
                  "(h = 2 dx) smears the front and needs about one more halving for the same speed error.",
@@ -297,7 +298,7 @@ CASES = {
     "dam_break": Case(dam_break, [0.04, 0.02, 0.01, 0.005], OPTIONS,
                       "RMS of Z/Z_exp − 1, Martin & Moyce, T ≤ 3", "front speed / experiment's − 1",
                       "The reference is an experiment, not the limit the scheme converges to: SPH fronts lead Martin & "
-                      "Moyce early on (their gate took time to lift; PySPH's WCSPH is 12-16 % RMS ahead, targets.md §3), "
+                      "Moyce early on (their gate took time to lift; PySPH's WCSPH is 12-16 % RMS ahead, references.md §3), "
                       "so the error need not fall to zero as dx falls."),
     "standing_wave": Case(standing_wave, [0.1, 0.05, 0.025, 0.0125], OPTIONS,
                           "|range/2H − 1| at the antinode, last 6 T", "node range / H",
@@ -480,7 +481,7 @@ def report(rows, out, total_wall, argv):
              f"`benchmarks/accuracy_cost.py{' ' + ' '.join(argv) if argv else ''}` (also `sphdem bench accuracy`), "
              f"{when}, on {machine()}. {this}The timed loops of the table sum to "
              f"{sum(r.wall_s for r in rows) / 60:.1f} min. {CONDITIONS}", "",
-             "Every case with a known reference (targets.md) is run over a ladder of resolutions (each spacing half "
+             "Every case with a known reference (references.md) is run over a ladder of resolutions (each spacing half "
              "the last) with each fluid option: the Riemann scheme (β_min as the case has it: 0.2, 0 in the flume) "
              "with CSPM (`fluid.correction=\"cspm\"`), without (`\"none\"`), and the classic scheme (artificial "
              "viscosity + δ-SPH); each with the cubic spline (h = 1.3 dx) and Wendland C2 (h = 2 dx). The DEM cases "

@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater.toml"
 OUT = ROOT / "docs" / "validation"
-# the paper's computed / measured peaks (targets.md §2), kPa
+# the paper's computed / measured peaks (docs/references.md §2), kPa
 CROWN = {"p8": (2.45, 2.05), "p9": (1.0, 0.8), "p10": (0.5, 0.4)}
 SLOPE = {"p5": 1.8, "p6": 2.2, "p7": 3.2}
 SMOOTH = 5            # samples (probe_dt = 2 ms) in the running mean of the pressure peaks

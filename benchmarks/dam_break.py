@@ -80,7 +80,7 @@ def main():
         lines.append(f"| {label} | {ds:+.1%} | {dz:.1%} | {wall:.1f} | {steps} | {n} |")
     lines += ["", "The test suite holds the front speed within 10 % and Z within 15 % for T ≤ 3 at dx = 0.0125 m "
               "(tests/fluid/test_dam_break.py). SPH fronts lead the experiment early on, as PySPH's do "
-              "(targets.md §3): the experiment's gate took time to lift.", ""]
+              "(../references.md §3): the experiment's gate took time to lift.", ""]
     (out / "dam_break.md").write_text("\n".join(lines))
     print("\n".join(lines))
 

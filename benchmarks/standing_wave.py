@@ -1,4 +1,4 @@
-"""The paper's standing-wave flume (§5, Fig. 4-5; targets.md §1): cases/standing_wave.toml
+"""The paper's standing-wave flume (§5, Fig. 4-5; docs/references.md §1): cases/standing_wave.toml
 run for at least 30 s of flume time; writes docs/validation/standing_wave.md and
 docs/validation/standing_wave.png (η(t) at the gauges, like the paper's Fig. 5) with the
 envelope at each gauge against theory (2H at the antinodes; at the node, the second-order
@@ -35,13 +35,13 @@ from coupling.waves import analyse, harmonics, read_gauges  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
 CASE = ROOT / "cases" / "standing_wave.toml"
-NODE_RANGE = 0.016           # targets.md §1: second-order range of η at a node (m)
+NODE_RANGE = 0.016           # docs/references.md §1: second-order range of η at a node (m)
 PAPER_GAUGES = ("x1.91", "x6.18", "x6.88")
 
 
 def theory(x, wave, x_wall):
     """Linear envelope of the full standing wave, 2H |cos k (x_wall − x)|; at a node the
-    second-order range (targets.md §1) is the figure to compare with."""
+    second-order range (docs/references.md §1) is the figure to compare with."""
     return 2 * wave.H * abs(math.cos(wave.k * (x_wall - x)))
 
 
@@ -133,7 +133,7 @@ def main(argv=None):
              f"Envelope over {t0:g} s ≤ t ≤ {t1:g} s (after the wave reflected at the wall has come back past the "
              "gauges): highest and lowest η and their range, against the linear standing wave "
              "2H |cos k(x_wall − x)| at an antinode and the second-order range of about 0.016 m at a node "
-             "(targets.md §1); a₁, a₂: amplitudes of η at ω and 2ω (least squares over the window; at a node "
+             "(../references.md §1); a₁, a₂: amplitudes of η at ω and 2ω (least squares over the window; at a node "
              "a₂ is the second order, about 0.008 m, and a₁ grows as H k per metre off the node).", "",
              "| gauge | x (m) | η max (m) | η min (m) | range (m) | theory (m) | range / theory | range / H | "
              "a₁ (m) | a₂ (m) | zero-crossing H (m) | T (s) |",
@@ -142,7 +142,7 @@ def main(argv=None):
         lines.append(f"| {name} | {x:g} | {s.eta_max:.4f} | {s.eta_min:.4f} | {s.range:.4f} | "
                      f"{target:.4f}{' (node)' if node else ''} | {s.range / target:.2f} | {s.range / wave.H:.2f} | "
                      f"{amps[0]:.4f} | {amps[1]:.4f} | {s.H:.4f} | {s.T:.3f} |")
-    lines += ["", "Aim (issue 5): antinodes within 5 % of 2H, nodes under 0.25 H.", ""]
+    lines += ["", "Aim: antinodes within 5 % of 2H, nodes under 0.25 H.", ""]
     (out / "standing_wave.md").write_text("\n".join(lines))
     print("\n".join(lines))
     return rows, wall

@@ -141,7 +141,7 @@ def main():
         "|---|---|---|---|---|---|",
     ]
     lines += [f"| {s} | {c} | {t} | {n} ({nf}) | {r / 1e6:.2f} | {f:.1f} |" for s, c, t, n, nf, r, f in rows]
-    lines += ["", "Aim (issue 2), 2 threads: riemann + CSPM ≥ 1.5, classic ≥ 3 M particle-steps/s.",
+    lines += ["", "Aim, 2 threads: riemann + CSPM ≥ 1.5, classic ≥ 3 M particle-steps/s.",
               "The first step above loads the kernels from numba's on-disk cache (`cache=True`).",
               "One-time compile with an empty cache (import, assemble a tiny scene, one step): "
               + ", ".join(f"{k} {v:.1f} s" for k, v in compile_s.items()) + ".", "",

@@ -19,7 +19,7 @@ import numpy as np
 from fluid.geometry import inside_polygon, polygon_shell
 from fluid.particles import BODY, FLUID
 
-from .errors import Unstable
+from fluid.errors import Unstable
 
 BALANCE_TOL = 1e-10
 

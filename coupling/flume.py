@@ -43,7 +43,7 @@ absorption = {absorption}
 {gauges}
 """
 
-# The test wave: the paper's kd = 1.11 (targets.md §1) in d = 0.2 m, L = 1.131 m, H/d = 0.2.
+# The test wave: the paper's kd = 1.11 (docs/references.md §1) in d = 0.2 m, L = 1.131 m, H/d = 0.2.
 D, H, T = 0.2, 0.04, 0.949
 
 

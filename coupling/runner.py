@@ -10,7 +10,7 @@ import numpy as np
 from . import __version__, checkpoint
 from .assemble import body_entries, build_fluid, build_solids, dem_wall_points
 from .output import Output
-from .errors import Unstable
+from fluid.errors import Unstable
 from .scene import SceneError, to_toml
 
 EXIT_OK, EXIT_SCENE, EXIT_UNSTABLE = 0, 2, 3
@@ -70,14 +70,6 @@ class Simulation:
         if self.coupler is not None:
             return self.coupler.names
         return self.solids.names if self.solids else []
-
-    def instabilities(self):
-        """The exception types that mean the run went unstable."""
-        if self.fluid is None:
-            return (Unstable,)
-        from fluid.health import InstabilityError
-
-        return (Unstable, InstabilityError)
 
     def step(self):
         if self.fluid is not None:
@@ -240,7 +232,7 @@ def _loop(sim, scene, out_path, progress, every, saved):
                     saved_at = time.perf_counter()
                 if signum:
                     return _interrupted(sim, out, out_path, bar, signum)
-        except sim.instabilities() as err:
+        except Unstable as err:
             if bar is not None:
                 bar.close()
             out.close(f"unstable: {err.diagnosis}")

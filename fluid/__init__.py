@@ -7,6 +7,7 @@ file that holds a jitted function, not of the files it inlines from).
 """
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 
@@ -19,7 +20,6 @@ def _cache_dir() -> str:
 
 
 if "NUMBA_CACHE_DIR" not in os.environ:
-    os.environ["NUMBA_CACHE_DIR"] = _cache_dir()
-    import numba  # noqa: E402  (numba reads the cache folder from its config)
-
-    numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+    os.environ["NUMBA_CACHE_DIR"] = _cache_dir()          # numba reads it when first imported
+    if "numba" in sys.modules:                           # imported before this package: tell it
+        sys.modules["numba"].config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]

@@ -18,14 +18,6 @@ REASONS = {
 }
 
 
-class InstabilityError(RuntimeError):
-    """The run went unstable; ``diagnosis`` says at which step, time and particle."""
-
-    def __init__(self, diagnosis: str):
-        super().__init__(diagnosis)
-        self.diagnosis = diagnosis
-
-
 @njit(cache=True, parallel=True)
 def scan(x, z, u, w, rho, kind, rho_lo, rho_hi, xmin, xmax, zmin, zmax, c0, codes):
     """codes[i] = the first failed check of fluid particle i (0 if healthy); returns how many failed."""

@@ -9,6 +9,7 @@ import numpy as np
 from . import boundary, eos, geometry, health, integrate, rates
 from .body_forces import build_body_forces
 from .config import FluidConfig
+from .errors import Unstable
 from .kernels import SUPPORT
 from .moving import MovingBoundary, driver_of
 from .neighbours import NeighbourSearch
@@ -157,7 +158,7 @@ class FluidSolver:
             self._groups = self._group_movers()
         overflow = self.search.update(P.x, P.z, P.kind, force=reorder)
         if overflow >= 0:
-            raise health.InstabilityError(self._where() + (
+            raise Unstable(self._where() + (
                 f": {health.REASONS[health.CLUMPING]} at particle #{overflow} "
                 f"(x={P.x[overflow]:.4g}, z={P.z[overflow]:.4g}) m"))
 
@@ -182,7 +183,7 @@ class FluidSolver:
             P.rho += sh.drho
 
     def step(self) -> float:
-        """Advance one time step (integrate.py); returns dt. Raises InstabilityError."""
+        """Advance one time step (integrate.py); returns dt. Raises Unstable (fluid/errors.py)."""
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)
         dt = integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
@@ -257,7 +258,7 @@ class FluidSolver:
         bad = health.scan(P.x, P.z, P.u, P.w, P.rho, P.kind, self.rho_band[0], self.rho_band[1],
                           xmin, xmax, zmin, zmax, self.c0, self.codes)
         if bad:
-            raise health.InstabilityError(
+            raise Unstable(
                 f"{self._where()}, dt = {self.dt:.3g} s: {bad} of {self.n_fluid} fluid particles failed: "
                 + health.describe(self.codes, P.x, P.z, P.u, P.w, P.rho))
 

@@ -1,4 +1,4 @@
-"""Hard cases that must stay numerically stable (issue 7), each a scene in cases/ (the still
+"""Hard cases that must stay numerically stable, each a scene in cases/ (the still
 tank is cases/hydrostatic_tank.toml, the others cases/stability/) run here coarse; the
 long versions run under `-m slow`. Every test asserts invariants of the physics (speeds,
 volumes, spacing, momentum, energy), not only that no exception was raised. The values

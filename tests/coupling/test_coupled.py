@@ -1,4 +1,4 @@
-"""Coupled fluid + DEM scenes at coarse resolution (targets.md §5): Archimedes, a floating
+"""Coupled fluid + DEM scenes at coarse resolution (docs/references.md §5): Archimedes, a floating
 box, a released cylinder, a block resting on a submerged slope; the force balance holds
 to round-off in every step (the coupler stops the run otherwise, and each test also
 reads the worst relative imbalance it met)."""
@@ -125,7 +125,7 @@ def floating_box(tmp_path, dx, z=0.33):
 
 
 def test_floating_box_stays_upright_and_its_heave_does_not_grow(tmp_path):
-    """Density 500, B/h = 2 ((B/h)² = 4 > 6 s(1 − s) = 1.5, targets.md §5): upright; its heave
+    """Density 500, B/h = 2 ((B/h)² = 4 > 6 s(1 − s) = 1.5, docs/references.md §5): upright; its heave
     does not grow, nothing feeding it energy (the closed tank returns the waves it radiates,
     so with the low-dissipation scheme it decays little: 0.78 of the first second's range
     over 2-3 s measured at dx = 0.02 m)."""
@@ -140,7 +140,7 @@ def test_floating_box_stays_upright_and_its_heave_does_not_grow(tmp_path):
     pytest.param(0.0125, marks=pytest.mark.slow)])
 def test_floating_box_keeps_its_draft(tmp_path, dx):
     """Released at its theoretical draft (ρ_b/ρ_w) h = 0.05 m (bottom 5 cm under the surface,
-    its faces on the water's lattice), the box stays there within 3 % over 1-3 s (targets.md
+    its faces on the water's lattice), the box stays there within 3 % over 1-3 s (docs/references.md
     §5), the level taken from the water's volume. Measured: 1.9 % short at dx = 0.0125 m,
     7.8 % at 0.025 m (the kernel's support, 4 dx, as tall as the box)."""
     t, z, _, level = floating_box(tmp_path, dx, z=0.30)

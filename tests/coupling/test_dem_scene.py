@@ -106,7 +106,7 @@ def test_dem_only_scene_builds_no_fluid(tmp_path):
         import sys
         from coupling.cli import main
         rc = main(['run', {str(write(tmp_path, t_end=0.01))!r}, '-o', {str(tmp_path / 'x.h5')!r}, '-q'])
-        loaded = [m for m in sys.modules if m == 'fluid' or m.startswith('fluid.') or m == 'numba']
+        loaded = [m for m in sys.modules if m.startswith('fluid.') and m != 'fluid.errors' or m == 'numba']
         assert not loaded, loaded
         sys.exit(rc)
         """)

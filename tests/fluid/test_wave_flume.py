@@ -1,9 +1,9 @@
-"""The numerical wave flume at coarse resolution on short flumes (issue 5): progressive wave
+"""The numerical wave flume at coarse resolution on short flumes: progressive wave
 height and period one wavelength from the paddle, active absorption against a reflecting
 wall (steady with it, growing without), the standing wave's antinode and node, and a paddle
 that never lets water through or behind it (at the largest stroke: tests/test_stability.py).
 
-The test wave keeps the paper's kd = 1.11 (targets.md §1) in d = 0.2 m: T = 0.949 s,
+The test wave keeps the paper's kd = 1.11 (docs/references.md §1) in d = 0.2 m: T = 0.949 s,
 L = 1.131 m, H = 0.04 m (H/d = 0.2, a little steeper than the paper's 0.16), at
 dx = 0.016 m (d/dx = 12.5, H/dx = 2.5), with the [fluid] defaults.
 Every run checks, after every step, that no fluid particle reaches the paddle's first row

@@ -1,5 +1,5 @@
 """Wavemaker theory and bookkeeping, no flume: dispersion and Biesel transfer against
-targets.md §1-2, the paddle law (ramp, eq. 23, Madsen's second order), the absorption
+docs/references.md §1-2, the paddle law (ramp, eq. 23, Madsen's second order), the absorption
 correction read once per step, the damping-zone law, gauge post-processing on synthetic
 series, and scenes with and without [wavemaker]."""
 import math
@@ -15,7 +15,7 @@ from fluid.wavemaker import LinearWave, Piston, piston_transfer, ramp, wave_numb
 
 
 def test_dispersion_and_biesel_match_targets_section_1():
-    """targets.md §1: k = 2.2230 1/m, L = 2.8265 m, H/S = 1.0821, S = 0.0739 m, paddle speed 0.155 m/s."""
+    """docs/references.md §1: k = 2.2230 1/m, L = 2.8265 m, H/S = 1.0821, S = 0.0739 m, paddle speed 0.155 m/s."""
     w = LinearWave(0.08, 1.5, 0.5)
     assert w.k == pytest.approx(2.2230, abs=5e-4)
     assert w.L == pytest.approx(2.8265, abs=5e-4)
@@ -27,7 +27,7 @@ def test_dispersion_and_biesel_match_targets_section_1():
 
 
 def test_dispersion_and_biesel_match_targets_section_2():
-    """targets.md §2: k = 3.2450 1/m, H/S = 1.2397, S = 0.1129 m."""
+    """docs/references.md §2: k = 3.2450 1/m, H/S = 1.2397, S = 0.1129 m."""
     w = LinearWave(0.14, 1.2, 0.4)
     assert w.k == pytest.approx(3.2450, abs=5e-4)
     assert w.transfer == pytest.approx(1.2397, abs=5e-4)
