@@ -66,7 +66,7 @@ def extremes(u, w, ax, az, kind):
 
 
 def time_step(h, c0, vmax, amax, cfl, force_factor):
-    """dt = min(C h/(c0 + max|u|), C_f √(h/max|a|)) (methods.md: CFL and force conditions)."""
+    """dt = min(C h/(c0 + max|u|), C_f √(h/max|a|)) (docs/references.md, Methods: CFL and force conditions)."""
     dt = cfl * h / (c0 + vmax)
     if amax > 0.0:
         dt = min(dt, force_factor * math.sqrt(h / amax))

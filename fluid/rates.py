@@ -20,20 +20,18 @@ from numba import njit, prange
 
 from .kernels import KERNELS, SUPPORT
 from .particles import BODY, FLUID
-from .shifting import direction, tensile
 from .specialise import specialise
 
 
+
 class PairParams(NamedTuple):
-    """The constants the pair functions read: smoothing length h (m), particle spacing dx
-    (m), sound speed c0 (m/s),
+    """The constants the pair functions read: smoothing length h (m), sound speed c0 (m/s),
     rest density ρ0 (kg/m³), gravity g (m/s²), Tait stiffness B (Pa), artificial viscosity α
     and density diffusion δ (classic scheme), the CSPM guard's det L bounds, the Riemann
     dissipation floor β_min, and extrapolated (1.0 with the extrapolated wall rule: the wall
     pair carries the Riemann term against the wall's normal)."""
 
     h: float
-    dx: float
     c0: float
     rho0: float
     g: float
@@ -49,7 +47,7 @@ class PairParams(NamedTuple):
 @njit(cache=True, inline="always")
 def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Riemann solver in the pair (paper eq. 8-9, after Gao, Ren et al. 2012 and Zhang,
-    Hu & Adams 2017; methods.md). With e = (x_j − x_i)/r, U_L = u_i·e, U_R = u_j·e:
+    Hu & Adams 2017; docs/references.md, Methods). With e = (x_j − x_i)/r, U_L = u_i·e, U_R = u_j·e:
     P* = (p_i + p_j)/2 + ½ ρ̄ β (U_L − U_R), U* = (U_L + U_R)/2 + ½ Δp/(ρ̄ c̄),
     u* = U* e + (ū − Ū e). Momentum: −2 m_j P*/(ρ_i ρ_j) ∇W; continuity:
     2 ρ_i V_j (u_i − u*)·∇W.
@@ -175,22 +173,16 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
             ixx * sxx + ixz * szx + izx * sxz + izz * szz)
 
 
-def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, az, abx, abz, shift):
+def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, az, abx, abz):
     """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
     particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
     coupler's force balance compares with the force on the bodies).
-    ``shift``: None, or the arrays (sx, sz, ox, oz, dsh) of particle shifting
-    (fluid/shifting.py): from the shift (sx, sz) last applied, each fluid particle's density
-    change dsh_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij, and from the present positions the
-    direction (ox, oz) of its next shift, gathered here rather than in passes of their own.
     Parts: ``kernel``, ``pair_fluid`` (fluid-fluid), ``pair_wall`` (fluid-boundary),
     ``finish`` (the correction of the fluid-fluid sums). Boundary pairs keep the plain
     gradient (paper eq. 10), so that their forces are pairwise equal and opposite."""
     h = prm.h
     r2max = (SUPPORT * h) ** 2
-    w_0 = kernel(0.0, h)[0]
-    w_dx = kernel(prm.dx, h)[0]
     for i in prange(x.size):
         fluid_i = kind[i] == FLUID
         axx = 0.0
@@ -207,12 +199,6 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
         lxz = 0.0
         lzx = 0.0
         lzz = 0.0
-        gam = 0.0
-        tgx = 0.0
-        tgz = 0.0
-        ngx = 0.0
-        ngz = 0.0
-        dsum = 0.0
         for k in range(nn[i]):
             j = nbr[i, k]
             fluid_j = kind[j] == FLUID
@@ -249,24 +235,6 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
             lxz -= vj * gx * dz
             lzx -= vj * gz * dx
             lzz -= vj * gz * dz
-            if shift is not None and fluid_i:
-                sx, sz = shift[0], shift[1]
-                gam += vj * wij
-                t = vj * tensile(wij, w_dx)
-                tgx += t * gx
-                tgz += t * gz
-                ngx += vj * gx
-                ngz += vj * gz
-                dsum += vj * ((sx[i] - sx[j]) * gx + (sz[i] - sz[j]) * gz)
-        if shift is not None:
-            ox, oz, dsh = shift[2], shift[3], shift[4]
-            if fluid_i:
-                ox[i], oz[i] = direction(gam + w_0 * m[i] * (1.0 / rho[i]), tgx, tgz, ngx, ngz)
-                dsh[i] = rho[i] * dsum
-            else:
-                ox[i] = 0.0
-                oz[i] = 0.0
-                dsh[i] = 0.0
         if fluid_i:
             a_x, a_z, d = finish(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm)
             ax[i] = a_x + bxx

@@ -15,95 +15,122 @@ along the surface. A particle counts as near the surface when its kernel sum
 surface cuts (with 0.9 the rows beneath were lifted into the surface layer: docs/fluid.md),
 and is not shifted at all below 0.6 (a splash or the surface row itself); the surface
 normal is −∇Γ/|∇Γ|. A shift is never
-longer than 0.1 dx. Each shift changes the particle's density by the continuity equation
-over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij (boundaries do not
-shift), so that the density and the volume the particles fill stay consistent; velocity
-is not re-interpolated to the new position (a first-order correction left out, as in
-Sun et al.).
+longer than 0.1 dx. Density and velocity are not re-interpolated to the new position
+(the shifts are small and that first-order correction is left out, as in Sun et al.).
 """
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
+from .kernels import KERNELS
 from .particles import FLUID
+from .specialise import specialise
 
 R_TENSILE, N_TENSILE = 0.2, 4
 SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
 
 
-@njit(cache=True, inline="always")
-def tensile(wij, w_dx):
-    """The tensile factor 1 + R (W_ij / W(dx))^n of a pair's concentration gradient."""
-    return 1.0 + R_TENSILE * (wij / w_dx) ** N_TENSILE
-
-
-@njit(cache=True, inline="always")
-def direction(gamma, gx, gz, nx, nz):
-    """The shift of a fluid particle per unit coefficient, −(gx, gz), from its kernel sum
-    Γ (self included), its tensile-weighted gradient sum g = Σ_j V_j F_ij [1 + R q^n] x_ij
-    and its concentration gradient ∇Γ = Σ_j V_j F_ij x_ij = (nx, nz): none for a splash
-    (Γ < SPLASH), the part along the surface near it (Γ < SURFACE), all of it inside."""
-    if gamma < SPLASH:
-        return 0.0, 0.0
-    ox = -gx
-    oz = -gz
-    if gamma < SURFACE:
-        norm = math.sqrt(nx * nx + nz * nz)
-        if norm > 0.0:
-            ex = -nx / norm        # outward normal, −∇Γ/|∇Γ|
-            ez = -nz / norm
-            along = ox * ex + oz * ez
-            ox -= along * ex
-            oz -= along * ez
-    return ox, oz
-
-
-@njit(cache=True, parallel=True)
-def scale(kind, ox, oz, coef, cap, sx, sz):
-    """sx, sz = coef (ox, oz) for every fluid particle, no longer than cap; 0 for the others."""
-    for i in prange(kind.size):
-        a = 0.0
-        b = 0.0
+def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
+    """sx, sz: the shift of every fluid particle (0 for the others). Parts: ``kernel``."""
+    w_dx = kernel(dx, h)[0]
+    w_0 = kernel(0.0, h)[0]
+    cap = CAP * dx
+    for i in prange(x.size):
+        ox = 0.0
+        oz = 0.0
         if kind[i] == FLUID:
-            a = coef * ox[i]
-            b = coef * oz[i]
-            size = math.sqrt(a * a + b * b)
-            if size > cap:
-                a *= cap / size
-                b *= cap / size
-        sx[i] = a
-        sz[i] = b
+            gx = 0.0
+            gz = 0.0
+            nx = 0.0
+            nz = 0.0
+            gamma = w_0 * m[i] / rho[i]
+            for s in range(nn[i]):
+                j = nbr[i, s]
+                rx = x[i] - x[j]
+                rz = z[i] - z[j]
+                r = math.sqrt(rx * rx + rz * rz)
+                wij, f = kernel(r, h)
+                v = m[j] / rho[j]
+                gamma += v * wij
+                q = wij / w_dx
+                t = v * f * (1.0 + R_TENSILE * q ** N_TENSILE)
+                gx += t * rx
+                gz += t * rz
+                nx += v * f * rx
+                nz += v * f * rz
+            if gamma >= SPLASH:
+                ox = -coef * gx
+                oz = -coef * gz
+                if gamma < SURFACE:
+                    norm = math.sqrt(nx * nx + nz * nz)
+                    if norm > 0.0:
+                        ex = -nx / norm        # outward normal, −∇Γ/|∇Γ|, ∇Γ = Σ V F r_ij
+                        ez = -nz / norm
+                        along = ox * ex + oz * ez
+                        ox -= along * ex
+                        oz -= along * ez
+                size = math.sqrt(ox * ox + oz * oz)
+                if size > cap:
+                    ox *= cap / size
+                    oz *= cap / size
+        sx[i] = ox
+        sz[i] = oz
+
+
+def shift_density_template(x, z, rho, m, kind, nbr, nn, h, sx, sz, drho):
+    """drho: the density change of every fluid particle that its neighbours' and its own
+    shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
+    (boundary particles do not shift). Part: ``kernel``."""
+    for i in prange(x.size):
+        d = 0.0
+        if kind[i] == FLUID:
+            for s in range(nn[i]):
+                j = nbr[i, s]
+                rx = x[i] - x[j]
+                rz = z[i] - z[j]
+                f = kernel(math.sqrt(rx * rx + rz * rz), h)[1]
+                d += m[j] / rho[j] * f * ((sx[i] - sx[j]) * rx + (sz[i] - sz[j]) * rz)
+            d *= rho[i]
+        drho[i] = d
+
+
+_BUILT = {}
+
+
+def build_shift(kernel: str):
+    """The shifting kernels (shift, density change) for a smoothing kernel, compiled once."""
+    if kernel not in _BUILT:
+        _BUILT[kernel] = (specialise(shift_template, kernel, kernel=KERNELS[kernel]),
+                          specialise(shift_density_template, kernel, kernel=KERNELS[kernel]))
+    return _BUILT[kernel]
 
 
 class Shifting:
-    """The shift of a solver's fluid particles. The sums it needs are gathered in the
-    rates pass at the end of each step (fluid/rates.py), at the positions the next step
-    starts from; the next step applies the shift after its drift (``apply``), and the
-    rates pass that follows adds each particle's density change from its own and its
-    neighbours' shifts (``drho``). The shift thus lags the positions by one drift,
-    u dt ≪ dx; gathering it there saves two passes over the neighbours a step."""
+    """The shift of a solver's fluid particles, computed (``shifts``) and applied (``apply``)
+    once a step."""
 
-    def __init__(self, strength: float, n: int):
+    def __init__(self, strength: float, kernel: str, n: int):
         self.strength = strength
-        self.ox, self.oz = np.zeros(n), np.zeros(n)       # per unit coefficient (``direction``)
+        self._shift, self._density = build_shift(kernel)
         self.sx, self.sz, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
 
     def shifts(self, solver, vmax, dt):
         """The shift (sx, sz) of every particle of ``solver`` for a step dt whose largest
         speed was vmax: coef = C_s · CFL · Ma · (2h)² = 4 C_s h vmax dt, with the step's own
         Courant number CFL = c0 dt / h and Ma = vmax / c0."""
+        P, s = solver.particles, solver.search
         coef = 4.0 * self.strength * solver.h * vmax * dt
-        scale(solver.particles.kind, self.ox, self.oz, coef, CAP * solver.dx, self.sx, self.sz)
+        self._shift(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, self.sx, self.sz)
         return self.sx, self.sz
 
     def apply(self, solver, vmax, dt):
-        """Move the fluid particles of ``solver`` by their shift."""
+        """Move the fluid particles of ``solver`` by their shift and change their density by
+        the volume the shift gives them."""
         sx, sz = self.shifts(solver, vmax, dt)
-        solver.particles.x += sx
-        solver.particles.z += sz
-
-    def permute(self, order):
-        """Follow the particles' reordering (the applied shift is read by the next rates pass)."""
-        self.sx, self.sz = self.sx[order], self.sz[order]
+        P, s = solver.particles, solver.search
+        self._density(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, sx, sz, self.drho)
+        P.x += sx
+        P.z += sz
+        P.rho += self.drho

@@ -46,13 +46,13 @@ class FluidSolver:
         self.particles = self._layout(c.wall_layers)
         self.domain = domain if domain is not None else self._default_domain()
         self.search = NeighbourSearch(self.domain, self.particles.n, self.h, c.dx, c.skin * SUPPORT * self.h)
-        self.prm = rates.PairParams(h=self.h, dx=c.dx, c0=self.c0, rho0=c.rho0, g=c.gravity, b=self.b, alpha=c.alpha,
+        self.prm = rates.PairParams(h=self.h, c0=self.c0, rho0=c.rho0, g=c.gravity, b=self.b, alpha=c.alpha,
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
                                     extrapolated=float(self._extrapolate is not None))
         self._rates = rates.build_rates(c.scheme, c.correction, c.kernel)
         self._body_forces = build_body_forces(c.scheme, c.kernel) if self.moving else None
         n = self.particles.n
-        self.shifting = Shifting(c.shifting, n) if c.shifting > 0.0 else None
+        self.shifting = Shifting(c.shifting, c.kernel, n) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self.saved = [np.empty(n) for _ in range(2)]
@@ -62,7 +62,7 @@ class FluidSolver:
         self._groups = self._group_movers()
         self._update_neighbours()
         self._refresh_pressure()
-        self._evaluate_rates(shift=True)
+        self._evaluate_rates()
 
     # --- assembly -----------------------------------------------------------------
     def _layout(self, layers):
@@ -153,8 +153,6 @@ class FluidSolver:
         if reorder:
             P.permute(self.search.order)
             self.ax, self.az = self.ax[self.search.order], self.az[self.search.order]
-            if self.shifting is not None:
-                self.shifting.permute(self.search.order)
             self._groups = self._group_movers()
         overflow = self.search.update(P.x, P.z, P.kind, force=reorder)
         if overflow >= 0:
@@ -172,15 +170,10 @@ class FluidSolver:
             self._extrapolate(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.ax, self.az, self.h,
                               self.g, self.rho0, self.b)
 
-    def _evaluate_rates(self, shift=False):
-        """The rates at the present state; with ``shift`` (and shifting on) also the density
-        change of the shift last applied, added to ρ here, and the next shift's direction."""
-        P, s, sh = self.particles, self.search, self.shifting
-        parts = (sh.sx, sh.sz, sh.ox, sh.oz, sh.drho) if shift and sh is not None else None
+    def _evaluate_rates(self):
+        P, s = self.particles, self.search
         self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.drho, self.ax,
-                    self.az, self.abx, self.abz, parts)
-        if parts is not None:
-            P.rho += sh.drho
+                    self.az, self.abx, self.abz)
 
     def step(self) -> float:
         """Advance one time step (integrate.py); returns dt. Raises Unstable (fluid/errors.py)."""
@@ -202,7 +195,7 @@ class FluidSolver:
         self.move_boundaries(self.t + dt)
         self.steps += 1
         self._update_neighbours()
-        self._evaluate_rates(shift=True)
+        self._evaluate_rates()
         integrate.close_step(P.rho, self.drho, dt)
         self._refresh_pressure()
         self.t += dt
@@ -215,15 +208,12 @@ class FluidSolver:
         """What the next step starts from: every particle array in its present order, the
         rates drho, ax, az (kept: they were evaluated with ρ^{n+½}, which the particles no
         longer hold), the positions the neighbour table was built from (x_ref, z_ref), t,
-        steps, the last dt, with shifting the direction of the next shift (shift_ox, shift_oz,
-        gathered by the last rates pass), and under ``movers`` the state of each moving
-        boundary that has one (``state()``, a piston), keyed by its index."""
+        steps, the last dt, and under ``movers`` the state of each moving boundary that has
+        one (``state()``, a piston), keyed by its index."""
         s = {f.name: getattr(self.particles, f.name) for f in fields(self.particles)}
         s.update(drho=self.drho, ax=self.ax, az=self.az, x_ref=self.search.x_ref, z_ref=self.search.z_ref,
                  t=self.t, steps=self.steps, dt=self.dt,
                  movers={str(i): m.state() for i, m in enumerate(self.moving) if hasattr(m, "load_state")})
-        if self.shifting is not None:
-            s.update(shift_ox=self.shifting.ox, shift_oz=self.shifting.oz)
         return s
 
     def load_state(self, state: dict) -> None:
@@ -238,8 +228,6 @@ class FluidSolver:
             setattr(P, f.name, np.ascontiguousarray(state[f.name], getattr(P, f.name).dtype))
         for name in ("drho", "ax", "az"):
             getattr(self, name)[:] = state[name]
-        if self.shifting is not None:
-            self.shifting.ox[:], self.shifting.oz[:] = state["shift_ox"], state["shift_oz"]
         self.t, self.steps, self.dt = float(state["t"]), int(state["steps"]), float(state["dt"])
         self._moved_at = self.t
         for i, s in state["movers"].items():

@@ -1,7 +1,7 @@
 """Piston wavemaker: linear wave generation (paper eq. 23-24), an optional second-order
 (Stokes) paddle motion, and active absorption of the waves that come back (paper eq. 25).
 
-Linear theory for a wave of height H and period T in depth d (methods.md, Wavemaker):
+Linear theory for a wave of height H and period T in depth d (docs/references.md, Methods, Wavemaker):
 dispersion ω² = g k tanh kd (``wave_number``), and the piston transfer function
 (Biesel) H/S = 4 sinh²kd / (2kd + sinh 2kd) (paper eq. 24, ``piston_transfer``), which
 gives the stroke S. The paddle face moves as X(t) = r(t) (S/2) sin ωt, so that its speed

@@ -1,6 +1,6 @@
 """Slow, obviously-right numpy twins of the fluid kernels (O(N²), no neighbour search),
 written from the formulas in the docstrings of fluid/rates.py, fluid/boundary.py,
-fluid/shifting.py and fluid/kernels.py. Tests compare the fast kernels against them."""
+fluid/kernels.py and the shifting density change of fluid/shifting.py. Tests compare the fast kernels against them."""
 import numpy as np
 
 
@@ -127,29 +127,17 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
     return drho, ax, az, abx, abz
 
 
-def shift(x, z, rho, m, kind, h, dx, sx, sz, kern):
-    """Particle shifting's sums for each fluid particle i, over all particles j within 2h:
-    the direction o_i = −Σ_j V_j [1 + 0.2 (W_ij/W(dx))^4] ∇_iW_ij (none where the kernel
-    sum Γ_i = Σ_j V_j W_ij, self included, is under 0.6; its part along the surface, normal
-    −∇Γ/|∇Γ|, where Γ_i < 0.99), and the density change ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij of
-    the shifts (sx, sz). Returns ox, oz, dsh (0 for boundary particles)."""
-    ox, oz, dsh = np.zeros(x.size), np.zeros(x.size), np.zeros(x.size)
-    w_dx = kern(np.array(dx), h)[0]
+
+def shift_density(x, z, rho, m, kind, h, sx, sz, kern):
+    """Particle shifting's density change of each fluid particle i from the shifts (sx, sz),
+    over all particles j within 2h: ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij (0 for boundary particles)."""
+    dsh = np.zeros(x.size)
     for i in np.flatnonzero(kind == 0):
         rx, rz = x[i] - x, z[i] - z
         r = np.hypot(rx, rz)
         near = (r < 2 * h) & (r > 0)
-        v = m[near] / rho[near]
-        wij, dwdr = kern(r[near], h)
+        dwdr = kern(r[near], h)[1]
         grad = dwdr / r[near] * np.array([rx[near], rz[near]])          # ∇_i W_ij
-        gamma = kern(np.array(0.0), h)[0] * m[i] / rho[i] + (v * wij).sum()
-        o = -(v * (1 + 0.2 * (wij / w_dx) ** 4) * grad).sum(1)
-        if gamma < 0.6:
-            o[:] = 0.0
-        elif gamma < 0.99:
-            n = -(v * grad).sum(1)
-            n /= np.hypot(*n)
-            o -= (o @ n) * n
-        ox[i], oz[i] = o
+        v = m[near] / rho[near]
         dsh[i] = rho[i] * (v * ((sx[i] - sx[near]) * grad[0] + (sz[i] - sz[near]) * grad[1])).sum()
-    return ox, oz, dsh
+    return dsh

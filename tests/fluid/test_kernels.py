@@ -5,6 +5,7 @@ import pytest
 from fluid import boundary, eos, rates
 from fluid.kernels import cubic_spline, wendland_c2
 from fluid.neighbours import NeighbourSearch
+from fluid.shifting import build_shift
 
 from . import reference
 
@@ -90,8 +91,7 @@ CASES = [("riemann", 0.2, "cspm", "cubic", "mean"), ("riemann", 0.0, "none", "cu
 @pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule", CASES)
 def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule):
     """Wall pressure (and, for the extrapolated rule, the walls' density and normals) and the
-    rates of every particle, and particle shifting's sums, as their O(N²) twins give them, to
-    round-off."""
+    rates of every particle as their O(N²) twins give them, to round-off."""
     extrapolated = wall_rule == "extrapolated"
     x, z, u, w, rho, m, kind, dx = _layout(7, rows=3 if extrapolated else 1)
     h, c0, rho0, g, alpha, delta = 1.3 * dx, 20.0, 1000.0, 9.81, 0.05, 0.1
@@ -121,21 +121,31 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         p_ref = np.where(kind == 0, reference.tait(rho, rho0, b),
                          reference.wall_pressure(rho, kind, x, z, h, rho0, b, 1.0002))
     np.testing.assert_allclose(p, p_ref, rtol=1e-12, atol=1e-9)
-    prm = rates.PairParams(h=h, dx=dx, c0=c0, rho0=rho0, g=g, b=b, alpha=alpha, delta=delta, det_lo=0.3,
-                           det_hi=0.6, beta_min=beta_min, extrapolated=float(extrapolated))
-    rng = np.random.default_rng(4)                     # a shift last applied, fluid particles only
-    sx, sz = (np.where(kind == 0, rng.uniform(-0.1, 0.1, x.size) * dx, 0.0) for _ in range(2))
-    ox, oz, dsh = (np.zeros(x.size) for _ in range(3))
+    prm = rates.PairParams(h=h, c0=c0, rho0=rho0, g=g, b=b, alpha=alpha, delta=delta, det_lo=0.3, det_hi=0.6,
+                           beta_min=beta_min, extrapolated=float(extrapolated))
+    drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
+    rates.build_rates(scheme, correction, kernel)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, drho, ax,
+                                                  az, abx, abz)
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
                           correction == "cspm", kern, normals)
     assert np.abs(ref[3]).max() > 0                           # the layout has fluid-body pairs
-    for shift in (None, (sx, sz, ox, oz, dsh)):              # rates alone, and with shifting's sums
-        drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
-        rates.build_rates(scheme, correction, kernel)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, drho,
-                                                      ax, az, abx, abz, shift)
-        for fast, slow in zip((drho, ax, az, abx, abz), ref):
-            np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
-    ref = reference.shift(x, z, rho, m, kind, h, dx, sx, sz, kern)
-    assert np.abs(ref[0]).max() > 0 and np.abs(ref[2]).max() > 0
-    for fast, slow in zip((ox, oz, dsh), ref):
+    for fast, slow in zip((drho, ax, az, abx, abz), ref):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
+
+
+@pytest.mark.parametrize("kernel", ["cubic", "wendland"])
+def test_shift_density_change_matches_reference(kernel):
+    """Particle shifting's density change, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij over fluid
+    and boundary neighbours (fluid/shifting.py), as its O(N²) twin gives it, to round-off."""
+    x, z, u, w, rho, m, kind, dx = _layout(5, rows=2)
+    h = 2.0 * dx
+    s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)
+    s.update(x, z, kind)
+    rng = np.random.default_rng(6)
+    sx, sz = (np.where(kind == 0, rng.uniform(-0.1, 0.1, x.size) * dx, 0.0) for _ in range(2))
+    drho = np.zeros(x.size)
+    build_shift(kernel)[1](x, z, rho, m, kind, s.nbr, s.nn, h, sx, sz, drho)
+    ref = reference.shift_density(x, z, rho, m, kind, h, sx, sz,
+                                  {"cubic": reference.cubic, "wendland": reference.wendland}[kernel])
+    assert np.abs(ref[kind != 0]).max() == 0 and np.abs(ref).max() > 0
+    np.testing.assert_allclose(drho, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())

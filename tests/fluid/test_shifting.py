@@ -11,7 +11,7 @@ from coupling.runner import Simulation
 from coupling.scene import load_scene
 from fluid.particles import FLUID
 from fluid.kernels import KERNELS
-from fluid.shifting import CAP, N_TENSILE, R_TENSILE, SPLASH, SURFACE
+from fluid.shifting import CAP, N_TENSILE, R_TENSILE, SPLASH, SURFACE, Shifting
 
 from ..conftest import write_tank
 
@@ -27,8 +27,7 @@ def tank(tmp_path):
 def shifts(sim, vmax=1.0, dt=1e-4):
     f = sim.fluid
     f.search.update(f.particles.x, f.particles.z, f.particles.kind)
-    f._evaluate_rates(shift=True)
-    sx, sz = f.shifting.shifts(f, vmax, dt)
+    sx, sz = Shifting(1.0, f.kernel, f.particles.n).shifts(f, vmax, dt)
     return sx.copy(), sz.copy()
 
 
