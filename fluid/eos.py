@@ -1,4 +1,4 @@
-"""Tait equation of state, p = B[(ρ/ρ0)^γ − 1], B = ρ0 c0²/γ, γ = 7 (methods.md)."""
+"""Tait equation of state, p = B[(ρ/ρ0)^γ − 1], B = ρ0 c0²/γ, γ = 7 (docs/references.md, Methods)."""
 import numpy as np
 from numba import njit, prange
 
@@ -25,8 +25,12 @@ def tait_density(p, rho0, b):
 
 
 def hydrostatic_density(z, surface: float, rho0: float, b: float, g: float):
-    """Density that holds the column at rest: ρ = ρ0 [1 + ρ0 g (H − z)/B]^(1/7) (targets.md §3)."""
-    return tait_density(rho0 * g * (surface - np.asarray(z)), rho0, b)
+    """Density that holds the column at rest, dp/dz = −ρ g with the Tait law (docs/references.md
+    §3): with y = (ρ/ρ0)^7, B dy/dz = −ρ0 g y^(1/7) integrates to
+    ρ = ρ0 [1 + (6/7) ρ0 g (H − z)/B]^(1/6). The linear ρ0 [1 + ρ0 g (H − z)/B]^(1/7) balances
+    the column only to first order: it leaves ρ/ρ0 − 1 ≈ p/(7B) of g unbalanced at depth, 0.06 m/s²
+    at 0.3 m with c0 = 10 √(g 0.5 m)."""
+    return rho0 * (1.0 + (6.0 / 7.0) * rho0 * g * (surface - np.asarray(z)) / b) ** (1.0 / 6.0)
 
 
 @njit(cache=True, parallel=True)

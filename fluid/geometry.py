@@ -34,6 +34,13 @@ class WaterBox:
     def particles(self, dx):
         return lattice(self.x0, self.x1, self.z0, self.z1, dx)
 
+    def surface(self, dx):
+        """The free surface of the water laid at spacing dx: the top of its top row of cells,
+        below z1 by the part of a cell that did not fit (0.5 m deep at dx = 0.04 m holds 12
+        rows, 0.48 m of water). The water's pressure is hydrostatic below it: measured from
+        z1, the top rows would start with dx/2 of head too much and spring up."""
+        return self.z0 + dx * math.floor((self.z1 - self.z0) / dx + 1e-9)
+
 
 @dataclass
 class BoxWall:

@@ -87,14 +87,15 @@ class FluidSolver:
             x, z = b.particles(dx)
             fx.append(x)
             fz.append(z)
-            frho.append(eos.hydrostatic_density(z, b.z1, self.rho0, self.b, self.g))
+            frho.append(eos.hydrostatic_density(z, b.surface(dx), self.rho0, self.b, self.g))
         fx, fz, frho = np.concatenate(fx), np.concatenate(fz), np.concatenate(frho)
         keep = geometry.clear_of_walls(fx, fz, wx, wz, self.walls + self.moving, dx)
         fx, fz, frho = fx[keep], fz[keep], frho[keep]
         wrho = np.full(len(wx), self.rho0)
         for b in self.blocks:
             over = (wx > b.x0 - 2 * self.h) & (wx < b.x1 + 2 * self.h)
-            wrho[over] = np.maximum(wrho[over], eos.hydrostatic_density(wz[over], b.z1, self.rho0, self.b, self.g))
+            wrho[over] = np.maximum(wrho[over], eos.hydrostatic_density(wz[over], b.surface(dx), self.rho0, self.b,
+                                                                        self.g))
         n = len(fx)
         return Particles.build(np.concatenate([fx, wx]), np.concatenate([fz, wz]), np.concatenate([frho, wrho]),
                                np.concatenate([frho, wrho]) * dx * dx, np.concatenate([np.full(n, FLUID), kind]),

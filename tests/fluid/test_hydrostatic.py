@@ -61,7 +61,9 @@ def test_pressure_probe_wet_share_on_a_face_on_the_surface_and_above():
 def test_extrapolated_wall_pressure_continues_the_hydrostatic_column():
     """The wall rule (Adami et al. 2012, eq. 27): a wall particle's pressure is the fluid's,
     interpolated to it, plus ρ g times the drop to it; in the tank at rest every floor
-    particle under the water and within its reach reads ρ0 g (H − z) within 0.5 % (the paper's mean-density rule,
+    particle under the water and within its reach reads the pressure of the column continued
+    to its depth within 0.5 %: dp/dz = −ρ g with the Tait law, p = B[(1 + (6/7) ρ0 g (H − z)/B)^(7/6) − 1]
+    (0.4 % above ρ0 g (H − z) at the floor here; the paper's mean-density rule,
     ``wall_rule = "mean"``, reads about 2 % low there: it has no hydrostatic step)."""
     scene = load_scene(CASE)
     sim = Simulation(scene, CASE)
@@ -70,4 +72,6 @@ def test_extrapolated_wall_pressure_continues_the_hydrostatic_column():
     reach = 0.5 * sim.fluid.dx - 2 * sim.fluid.h          # the rows the water's first row reaches
     floor = (P.kind != 0) & (P.z < 0.0) & (P.x > 0.1) & (P.x < 0.9) & (P.z > reach + 1e-9)
     assert floor.sum() > 50
-    assert np.allclose(P.p[floor], rho0 * g * (H - P.z[floor]), rtol=0.005)
+    b = sim.fluid.b
+    column = b * ((1 + 6 / 7 * rho0 * g * (H - P.z[floor]) / b) ** (7 / 6) - 1)
+    assert np.allclose(P.p[floor], column, rtol=0.005)
