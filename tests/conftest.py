@@ -1,7 +1,26 @@
 """Shared tiny scenes. Each fixture writes a scene file under tmp_path and returns its path."""
+import json
+import os
 import textwrap
 
 import pytest
+
+
+def pytest_configure(config):
+    """Under pytest-xdist every worker process gets its share of the cores as numba threads
+    (tests that time or compare runs set their own), so that workers do not oversubscribe."""
+    workers = os.environ.get("PYTEST_XDIST_WORKER_COUNT")
+    if workers and "NUMBA_NUM_THREADS" not in os.environ:
+        os.environ["NUMBA_NUM_THREADS"] = str(max(1, (os.cpu_count() or 1) // int(workers)))
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Measured values recorded with ``record_property`` as plain Python numbers and lists,
+    which a pytest-xdist worker can send (numpy scalars it cannot)."""
+    report = (yield).get_result()
+    plain = lambda v: json.loads(json.dumps(v, default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o)))  # noqa: E731
+    report.user_properties = [(k, plain(v)) for k, v in report.user_properties]
 
 TANK = """
 [run]

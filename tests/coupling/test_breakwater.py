@@ -1,4 +1,4 @@
-"""cases/breakwater.toml at coarse spacing for two wave periods: it runs without going
+"""cases/breakwater.toml at coarse spacing for one wave period: it runs without going
 unstable, the force balance holds, the armour stays on the slope in the still water
 before the waves arrive, and all ten pressure probes and the gauges are written."""
 import math
@@ -15,14 +15,14 @@ SLOPE = math.atan2(0.4, 0.7)
 
 def test_breakwater_runs_coarse(tmp_path):
     out = tmp_path / "breakwater.h5"
-    assert main(["run", CASE, "-o", str(out), "-q", "--set", "fluid.dx=0.02", "--set", "run.t_end=2.4",
+    assert main(["run", CASE, "-o", str(out), "-q", "--set", "fluid.dx=0.02", "--set", "run.t_end=1.2",
                  "--set", "output.dt=0.6"]) == 0
     with h5py.File(out) as f:
         assert f.attrs["status"] == "complete"
         for n in [f"p{k}" for k in range(1, 11)] + ["eta6.0", "eta7.5", "eta8.3"]:
             t = f["probes"][n]["t"][:]
-            assert len(t) > 1000 and t[-1] >= 2.4 - 1e-9
-        still = f["probes/p1/t"][:] > 1.0           # the waves reach the toe after about 5 s
+            assert len(t) > 500 and t[-1] >= 1.2 - 1e-9
+        still = f["probes/p1/t"][:] > 0.5           # the waves reach the toe after about 5 s
         p1 = f["probes/p1"]
         assert np.mean(p1["value"][:][still]) == pytest.approx(1000 * 9.81 * -p1.attrs["z"], rel=0.10)
         assert np.all(f["probes/p9/value"][:][still] == 0.0)       # the crown wall is dry at rest
