@@ -303,7 +303,7 @@ CASES = {
     "standing_wave": Case(standing_wave, [0.1, 0.05, 0.025, 0.0125], OPTIONS,
                           "|range/2H − 1| at the antinode, last 6 T", "node range / H",
                           "The reference 2H is the linear standing wave; at a node second order alone leaves about "
-                          "0.25 H (tests/fluid/test_wave_flume.py). Riemann runs keep the flume's β_min = 0."),
+                          "0.25 H (tests/fluid/test_absorption.py). Riemann runs keep the flume's β_min = 0."),
     "floating_box": Case(floating_box, [0.1, 0.05, 0.025, 0.0125], OPTIONS,
                          "|draft/((ρ_b/ρ_w) h) − 1|, 1.5 ≤ t ≤ 2.5 s", "max |θ| (rad)",
                          "Draft: the mean surface of the gauges at x = 0.2 and 0.8 m less the box's bottom; the box is "

@@ -1,6 +1,6 @@
 """Scene text of a short numerical wave flume: piston paddle (face at x = 0) with or without
 active absorption, still water at z = 0 over a flat bed, closed by a reflecting wall or by a
-damping zone, elevation gauges. Used by the flume tests (tests/fluid/test_wave_flume.py) and
+damping zone, elevation gauges. Used by the flume tests (tests/fluid/test_wave_flume.py, test_absorption.py) and
 the accuracy-cost benchmark (benchmarks/accuracy_cost.py).
 
 The standing-wave flume is one wavelength long against a wall (a resonant length): the

@@ -1,58 +1,14 @@
-"""The numerical wave flume at coarse resolution on short flumes: progressive wave
-height and period one wavelength from the paddle, active absorption against a reflecting
-wall (steady with it, growing without), the standing wave's antinode and node, and a paddle
-that never lets water through or behind it (at the largest stroke: tests/test_stability.py).
-
-The test wave keeps the paper's kd = 1.11 (docs/references.md §1) in d = 0.2 m: T = 0.949 s,
-L = 1.131 m, H = 0.04 m (H/d = 0.2, a little steeper than the paper's 0.16), at
-dx = 0.016 m (d/dx = 12.5, H/dx = 2.5), with the [fluid] defaults.
-Every run checks, after every step, that no fluid particle reaches the paddle's first row
-of particles (dx/2 behind its face).
+"""The numerical wave flume at coarse resolution on short flumes (tests/fluid/flumes.py):
+progressive wave height and period one wavelength from the paddle, the standing wave's node
+where theory puts it, and a paddle that never lets water through or behind it (at the
+largest stroke: tests/test_stability.py). Active absorption: tests/fluid/test_absorption.py.
 """
-
-import numpy as np
 import pytest
 
-from coupling.flume import D, H, T, flume, return_time, standing_flume
-from coupling.runner import Simulation
-from coupling.scene import load_scene
-from coupling.waves import analyse, harmonics, heights_in_windows, node_position
-from fluid.particles import FLUID
-from fluid.wavemaker import LinearWave
+from coupling.flume import D, H, T, flume
+from coupling.waves import analyse, harmonics, node_position
 
-def run_flume(path, every=10):
-    """Run a flume scene; return ({gauge: (t, η)}, the paddle, the smallest distance of a
-    fluid particle in front of the paddle face over all steps, the largest face excursion)."""
-    scene = load_scene(path)
-    sim = Simulation(scene, str(path))
-    f = sim.fluid
-    (paddle,) = f.moving
-    t, series = [], {p.name: [] for p in sim.probes}
-    series["paddle_x"], series["paddle_eta"] = [], []
-    gap, excursion = np.inf, 0.0
-    while sim.t < scene["run"]["t_end"]:
-        sim.step()
-        P = f.particles
-        gap = min(gap, float(P.x[P.kind == FLUID].min()) - paddle.x)
-        excursion = max(excursion, abs(paddle.x - paddle.x0))
-        if f.steps % every == 0:
-            t.append(sim.t)
-            for p, v in zip(sim.probes, sim.sample()):
-                series[p.name].append(v)
-            series["paddle_x"].append(paddle.x)
-            series["paddle_eta"].append(paddle.eta_m)
-    t = np.array(t)
-    return {k: (t, np.array(v)) for k, v in series.items()}, paddle, gap, excursion, f.dx
-
-
-DX = 0.016
-WAVE = LinearWave(H, T, D)
-L = WAVE.L
-
-
-def check_paddle(gap, dx):
-    """No fluid particle ever reached the paddle's first row of particles, dx/2 behind the face."""
-    assert gap > -0.5 * dx, f"fluid reached {-gap / dx:.2f} dx behind the paddle face"
+from .flumes import DX, L, RETURN, check_paddle, one_thread, run_flume  # noqa: F401 (one_thread: autouse)
 
 
 def progressive_flume(folder):
@@ -61,18 +17,6 @@ def progressive_flume(folder):
     path = flume(folder, d=D, H=H, T=T, dx=DX, length=2.75 * L, t_end=8.5 * T,
                  gauges={"g1": L, "g1125": 1.125 * L}, end="sponge", sponge=1.5)
     return run_flume(path)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    """These flumes hold 1,000-1,500 particles: one numba thread runs them faster than two
-    (and much faster when the cores are shared)."""
-    import numba
-
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(before)
 
 
 @pytest.fixture(scope="module")
@@ -91,54 +35,6 @@ def test_progressive_wave_height_and_period_one_wavelength_from_the_paddle(progr
         assert s.H == pytest.approx(H, rel=0.10), (name, s.H / H)
         assert s.T == pytest.approx(T, rel=0.02), (name, s.T / T)
     check_paddle(gap, dx)
-
-
-def wall_flume(folder, absorption, periods):
-    """One wavelength of flume closed by a vertical wall (a resonant length: with a plain
-    paddle the re-reflected wave adds in phase); gauges at the antinode L/2 and the node 3L/4."""
-    return run_flume(standing_flume(folder, dx=DX, t_end=periods * T, absorption=absorption))
-
-
-RETURN = return_time(WAVE, L)
-
-
-@pytest.fixture(scope="module")
-def absorbing(tmp_path_factory):
-    return wall_flume(tmp_path_factory.mktemp("absorbing"), True, RETURN / T + 10)
-
-
-@pytest.fixture(scope="module")
-def reflecting(tmp_path_factory):
-    return wall_flume(tmp_path_factory.mktemp("reflecting"), False, RETURN / T + 6)
-
-
-def window_heights(series, name, t_end):
-    t, eta = series[name]
-    return heights_in_windows(t, eta, RETURN, t_end, 2 * T)[1]
-
-
-def test_absorption_keeps_the_standing_wave_steady_and_a_plain_paddle_lets_it_grow(absorbing, reflecting):
-    """At the antinode, wave heights in 2T windows from the return of the reflected wave:
-    with absorption they stay within 10 % of each other over 10 periods; without it they
-    grow by more than half within 6 periods (the paddle re-reflects the wave in phase)."""
-    on = window_heights(absorbing[0], "antinode", RETURN + 10 * T)
-    off = window_heights(reflecting[0], "antinode", RETURN + 6 * T)
-    assert on.size == 5 and off.size == 3
-    assert on.max() / on.min() < 1.10, on / H
-    assert off[-1] / on[0] > 1.5, off / H
-    check_paddle(absorbing[2], absorbing[4])
-    check_paddle(reflecting[2], reflecting[4])
-
-
-def test_standing_wave_envelope_at_antinode_and_node(absorbing):
-    """Over the last 6 periods: envelope (η max − η min) within 15 % of 2H at the antinode
-    and under 0.35 H at the node (second order alone gives about 0.25 H for this wave)."""
-    series, *_ = absorbing
-    t_end = RETURN + 10 * T
-    anti = analyse(*series["antinode"], t_end - 6 * T, t_end)
-    node = analyse(*series["node"], t_end - 6 * T, t_end)
-    assert anti.range == pytest.approx(2 * H, rel=0.15), anti.range / H
-    assert node.range < 0.35 * H, node.range / H
 
 
 def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):

@@ -1,0 +1,48 @@
+"""Active absorption in the coarse test flume (tests/fluid/flumes.py): one wavelength closed
+by a reflecting wall, steady with absorption and growing without it, and the standing
+wave's antinode and node."""
+import pytest
+
+from coupling.flume import H, T
+from coupling.waves import analyse, heights_in_windows
+
+from .flumes import RETURN, check_paddle, one_thread, wall_flume  # noqa: F401 (one_thread: autouse)
+
+
+@pytest.fixture(scope="module")
+def absorbing(tmp_path_factory):
+    return wall_flume(tmp_path_factory.mktemp("absorbing"), True, RETURN / T + 10)
+
+
+@pytest.fixture(scope="module")
+def reflecting(tmp_path_factory):
+    return wall_flume(tmp_path_factory.mktemp("reflecting"), False, RETURN / T + 6)
+
+
+def window_heights(series, name, t_end):
+    t, eta = series[name]
+    return heights_in_windows(t, eta, RETURN, t_end, 2 * T)[1]
+
+
+def test_absorption_keeps_the_standing_wave_steady_and_a_plain_paddle_lets_it_grow(absorbing, reflecting):
+    """At the antinode, wave heights in 2T windows from the return of the reflected wave:
+    with absorption they stay within 10 % of each other over 10 periods; without it they
+    grow by more than half within 6 periods (the paddle re-reflects the wave in phase)."""
+    on = window_heights(absorbing[0], "antinode", RETURN + 10 * T)
+    off = window_heights(reflecting[0], "antinode", RETURN + 6 * T)
+    assert on.size == 5 and off.size == 3
+    assert on.max() / on.min() < 1.10, on / H
+    assert off[-1] / on[0] > 1.5, off / H
+    check_paddle(absorbing[2], absorbing[4])
+    check_paddle(reflecting[2], reflecting[4])
+
+
+def test_standing_wave_envelope_at_antinode_and_node(absorbing):
+    """Over the last 6 periods: envelope (η max − η min) within 15 % of 2H at the antinode
+    and under 0.35 H at the node (second order alone gives about 0.25 H for this wave)."""
+    series, *_ = absorbing
+    t_end = RETURN + 10 * T
+    anti = analyse(*series["antinode"], t_end - 6 * T, t_end)
+    node = analyse(*series["node"], t_end - 6 * T, t_end)
+    assert anti.range == pytest.approx(2 * H, rel=0.15), anti.range / H
+    assert node.range < 0.35 * H, node.range / H
