@@ -6,6 +6,7 @@ Exit codes: 0 done, 2 bad scene, refused resume (nothing written) or no benchmar
 import argparse
 import importlib.util
 import math
+import os
 import re
 import sys
 from pathlib import Path
@@ -30,6 +31,19 @@ def wall_time(text: str) -> float:
     return value
 
 
+def threads(text: str) -> int:
+    """A number of numba threads: a whole number from 1 to this machine's cores."""
+    cores = os.cpu_count() or 1
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if not 1 <= n <= cores:
+        raise argparse.ArgumentTypeError(f"expected a whole number of threads from 1 to {cores} (this machine's "
+                                         f"cores), got {text!r}")
+    return n
+
+
 def _parser():
     ap = argparse.ArgumentParser(prog="sphdem", description="2D SPH-DEM wave flume")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -44,7 +58,7 @@ def _parser():
                    f"0: only when stopped by SIGINT or SIGTERM (default {checkpoint.EVERY / 60:g}min)")
     r.add_argument("--resume", metavar="OUT.h5", help="continue the run that writes OUT.h5 from its last "
                    "checkpoint, appending to OUT.h5")
-    r.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    r.add_argument("--threads", type=threads, help="numba threads, 1 to the number of cores (default: all cores)")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     c = sub.add_parser("check", help="validate a scene and describe what it builds")
     c.add_argument("scene")
@@ -100,6 +114,10 @@ def main(argv=None) -> int:
             raise SceneError("run: name a SCENE file, or --resume OUT.h5")
         scene = load_scene(args.scene, args.set)
         out = Path(args.output) if args.output else Path(f"{scene['run']['name']}.h5")
+        if not out.parent.is_dir():
+            raise SceneError(f"-o {out}: the folder {out.parent} does not exist (create it, or name another)")
+        if out.is_dir():
+            raise SceneError(f"-o {out}: is a folder; name the output file, e.g. -o {out / 'run.h5'}")
         ckpt = checkpoint.path_for(out)
         if ckpt.exists():
             raise SceneError(f"{out}: the checkpoint of an interrupted run is beside it ({ckpt}): continue it "

@@ -5,6 +5,7 @@ import sys
 
 import h5py
 import numpy as np
+import pytest
 
 from coupling.cli import main
 from coupling.scene import load_scene, validate
@@ -49,3 +50,19 @@ def test_fluid_only_scene_runs_without_pybullet(tmp_path, tiny_tank):
 def test_set_overrides_scene_keys(tiny_tank):
     scene = load_scene(tiny_tank, ["fluid.dx=0.05", "run.t_end=2"])
     assert scene["fluid"]["dx"] == 0.05 and scene["run"]["t_end"] == 2.0
+
+
+def test_bad_command_line_is_refused_before_any_work(tmp_path, tiny_tank, capsys):
+    """--threads that is not 1..cores, and -o into a folder that does not exist or onto a
+    folder: exit 2 with a message naming the option, no traceback, no output file."""
+    out = tmp_path / "x.h5"
+    for bad in ("-1", "0", "two", str(10_000)):
+        with pytest.raises(SystemExit) as stop:
+            main(["run", str(tiny_tank), "-o", str(out), "-q", "--threads", bad])
+        assert stop.value.code == 2
+        assert "--threads" in capsys.readouterr().err
+    assert main(["run", str(tiny_tank), "-o", str(tmp_path / "missing" / "x.h5"), "-q"]) == 2
+    assert f"the folder {tmp_path / 'missing'} does not exist" in capsys.readouterr().err
+    assert main(["run", str(tiny_tank), "-o", str(tmp_path), "-q"]) == 2
+    assert "is a folder" in capsys.readouterr().err
+    assert not out.exists() and not (tmp_path / "missing").exists()
