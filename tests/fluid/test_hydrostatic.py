@@ -1,5 +1,5 @@
 """Hydrostatic tank (cases/hydrostatic_tank.toml): p = ρ g (H − z) at the bottom probe
-within 2 %, the water at rest (largest speed below 1 % of √(gH)), mass exactly conserved."""
+within 1.5 %, the water at rest (largest speed below 1 % of √(gH)) at its level."""
 import math
 
 import numpy as np
@@ -15,13 +15,13 @@ def test_still_tank_holds_hydrostatic_pressure_at_rest():
     """The defaults, H/dx = 25: over 1.0-1.5 s (after the start-up acoustics) probes in the
     water, on the side wall's face at mid-depth, on the floor's face and in the corner read
     ρ0 g (H − z) within 1.5 % (the paper's rule read 2.5-3.5 % low on the faces); the largest
-    speed stays under 1 % of √(gH); the particles carry fixed masses, so mass is exact."""
+    speed stays under 1 % of √(gH); and the level the water's volume gives, Σ m/ρ over the
+    tank's width, stays within 0.1 dx of H (its density neither drains nor gathers)."""
     from fluid.probes import Probe
 
     scene = load_scene(CASE)
     sim = Simulation(scene, CASE)
     f = sim.fluid
-    mass0 = f.fluid_mass()
     H, g, rho0 = 0.5, scene["run"]["gravity"], scene["fluid"]["rho0"]
     probes = [next(p for p in sim.probes if p.name == "bottom"), Probe("side", "pressure", 0.0, 0.25),
               Probe("floor", "pressure", 0.5, 0.0), Probe("corner", "pressure", 0.0, 0.0)]
@@ -35,7 +35,10 @@ def test_still_tank_holds_hydrostatic_pressure_at_rest():
     expected = np.array([rho0 * g * (H - p.z) for p in probes])
     np.testing.assert_allclose(read, expected, rtol=0.015)
     assert max(speeds) < 0.01 * math.sqrt(g * H)
-    assert f.fluid_mass() == mass0
+    P = f.particles
+    water = P.kind == 0
+    level = float((P.m[water] / P.rho[water]).sum()) / 1.0          # the tank is 1.0 m wide
+    assert abs(level - H) < 0.1 * f.dx, (level - H) / f.dx
 
 
 def test_pressure_probe_wet_share_on_a_face_on_the_surface_and_above():
