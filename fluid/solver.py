@@ -58,7 +58,6 @@ class FluidSolver:
         self.saved = [np.empty(n) for _ in range(2)]
         self.codes = np.zeros(n, np.int8)
         self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
-        self.mass0 = self.fluid_mass()
         self._groups = self._group_movers()
         self._update_neighbours()
         self._refresh_pressure()
@@ -254,10 +253,6 @@ class FluidSolver:
     @property
     def n_fluid(self) -> int:
         return self.particles.count(FLUID)
-
-    def fluid_mass(self) -> float:
-        P = self.particles
-        return float(P.m[P.kind == FLUID].sum())
 
     def max_speed(self) -> float:
         P = self.particles
