@@ -80,6 +80,33 @@ def build_fluid(scene, path="<scene>", moving=()):
     return solver, _probes(scene, path, solver, blocks)
 
 
+
+MIN_L_DX, MIN_H_DX = 10.0, 0.5
+
+
+def _check_wave(wm, dx, g, where):
+    """Refuse a wave the paddle cannot make (beyond Miche's breaking limit,
+    H ≤ 0.142 L tanh(kd), or the depth limit H ≤ 0.78 d) or the spacing cannot carry (a
+    wavelength under 10 dx, a height under dx/2), before the wave theory is asked for it."""
+    from fluid.wavemaker import wave_number
+
+    H, T, d = wm["H"], wm["T"], wm["depth"]
+    deep = g * T * T / (2 * math.pi)                   # the longest a wave of period T can be
+    if deep < MIN_L_DX * dx:
+        raise SceneError(f"{where} T: T = {T:g} s makes waves at most {deep:.3g} m long, under {MIN_L_DX:g} "
+                         f"particle spacings (dx = {dx:g} m): the flume cannot carry them (docs/wavemaker.md "
+                         "asks for H/dx ≥ 10 and a wavelength of many dx; raise T or refine dx)")
+    L = 2 * math.pi / wave_number(T, d, g)
+    limit = min(0.142 * L * math.tanh(2 * math.pi * d / L), 0.78 * d)
+    if H > limit:
+        raise SceneError(f"{where} H: H = {H:g} m breaks before it leaves the paddle: for T = {T:g} s in "
+                         f"d = {d:g} m (L = {L:.3g} m) the highest wave is {limit:.3g} m (Miche: 0.142 L tanh(kd), "
+                         "and 0.78 d)")
+    if L < MIN_L_DX * dx or H < MIN_H_DX * dx:
+        raise SceneError(f"{where}: the wave (H = {H:g} m, L = {L:.3g} m) is {H / dx:.2g} dx high and {L / dx:.3g} dx "
+                         f"long at dx = {dx:g} m: the spacing cannot resolve it (docs/wavemaker.md asks for H/dx ≥ 10; "
+                         f"refused under H/dx {MIN_H_DX:g} or L/dx {MIN_L_DX:g})")
+
 def _wave_parts(scene, path, blocks):
     """The piston of [wavemaker] and the damping zones of [[sponge]]: (pistons, zones).
     A scene without them builds nothing and imports neither module."""
@@ -98,6 +125,7 @@ def _wave_parts(scene, path, blocks):
         if abs(b.z1 - wm["swl"]) > 1e-6 or abs(b.z0 - bed) > 1e-6:
             raise SceneError(f"{where}: the water at the paddle spans z {b.z0:g}..{b.z1:g} m, but swl = {wm['swl']:g} "
                              f"and depth = {wm['depth']:g} put it at z {bed:g}..{wm['swl']:g} m")
+        _check_wave(wm, scene["fluid"]["dx"], scene["run"]["gravity"], where)
         height = wm["height"] or 1.5 * wm["depth"]
         if height <= wm["depth"]:
             raise SceneError(f"{where} height: the paddle ({height:g} m) must stand above the water ({wm['depth']:g} m)")

@@ -34,6 +34,8 @@ class Simulation:
         blocks = body_entries(scene, path) if has_solids else []
         if has_solids and not blocks:
             raise SceneError(f"{path}: [solids] needs at least one [[body]]")
+        if has_fluid and not scene["fluid"]["block"]:
+            raise SceneError(f"{path}: [fluid] needs at least one [[fluid.block]] of water")
         if has_fluid and has_solids:
             self._couple(scene, path, blocks)
         elif has_fluid:

@@ -111,3 +111,12 @@ def test_dem_only_scene_builds_no_fluid(tmp_path):
         sys.exit(rc)
         """)
     assert subprocess.run([sys.executable, "-c", code], cwd=tmp_path).returncode == 0
+
+
+def test_fluid_keys_set_on_a_dem_only_scene_are_refused(tmp_path, capsys):
+    """--set fluid.dx=... on a scene with blocks and no water makes a [fluid] with no water:
+    exit 2 naming [[fluid.block]], no traceback (was an IndexError in the coupling)."""
+    out = tmp_path / "x.h5"
+    assert main(["run", str(write(tmp_path, t_end=0.01)), "-o", str(out), "-q", "--set", "fluid.dx=0.04"]) == 2
+    assert "[fluid] needs at least one [[fluid.block]]" in capsys.readouterr().err
+    assert not out.exists()

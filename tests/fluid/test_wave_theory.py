@@ -290,6 +290,23 @@ def test_wavemaker_water_must_match_swl_and_depth(tmp_path):
         Simulation(load_scene(path), str(path))
 
 
+@pytest.mark.parametrize("edit, message", [
+    # T = 1.5 s in d = 0.5 m: L = 2.8265 m, kd = 1.1115 (docs/references.md §1); Miche's highest wave
+    # 0.142 L tanh(kd) = 0.323 m, under the depth limit 0.78 d = 0.39 m
+    (("H = 0.08", "H = 0.5"), "the highest wave is 0.323 m"),
+    (("T = 1.5", "T = 0.05"), "under 10 particle spacings"),        # g T²/2π = 3.9 mm, dx = 0.05 m
+    (("H = 0.08", "H = 0.02"), "the spacing cannot resolve it"),     # H/dx = 0.4
+])
+def test_a_wave_the_paddle_cannot_make_or_the_spacing_cannot_carry_is_refused(tmp_path, edit, message):
+    """Beyond the breaking limit, or under 10 dx long or dx/2 high: a scene error before any
+    wave theory or assembly runs (a period this short overflowed the dispersion solver)."""
+    from coupling.runner import Simulation
+
+    path = write(tmp_path, FLUME + WAVEMAKER.replace(*edit))
+    with pytest.raises(SceneError, match=message):
+        Simulation(load_scene(path), str(path))
+
+
 @pytest.mark.parametrize("case", ["cases/standing_wave.toml", "cases/progressive_wave.toml"])
 def test_flume_cases_assemble_and_step(case):
     """The flume cases at dx = 0.05 m: the paddle, its gauge and the gauges work, 50 steps."""
