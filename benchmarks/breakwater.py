@@ -3,7 +3,8 @@ then docs/validation/breakwater.md with snapshots near the slope at t = 14.0-15.
 pressure series at points 1-10 beside the paper's peaks, each block's largest
 displacement and rotation, the fluid force on the blocks, wall time and particle counts.
 
-    python benchmarks/breakwater.py --set run.cfl=0.3   # the case at dx = 0.01 m (1.6 h on one thread)
+    python benchmarks/breakwater.py --threads 1   # the case at dx = 0.01 m (about 100,000 steps,
+                                                  # 98 ms each on one thread of a shared 2-core machine)
     python benchmarks/breakwater.py --report OUT.h5  # reports on an existing run
     python benchmarks/breakwater.py --set fluid.dx=0.02 --set run.t_end=6   # a coarse look
 """
