@@ -50,6 +50,11 @@ def _blocks(scene, path, walls):
         if b["x0"] < xmin - 1e-9 or b["x1"] > xmax + 1e-9 or b["z0"] < zmin - 1e-9:
             raise SceneError(f"{where}: water outside the walls (block x {b['x0']}..{b['x1']} m, "
                              f"z from {b['z0']} m; walls span x {xmin:g}..{xmax:g} m, z from {zmin:g} m)")
+        for m, o in enumerate(blocks):
+            x0, x1, z0, z1 = max(o.x0, b["x0"]), min(o.x1, b["x1"]), max(o.z0, b["z0"]), min(o.z1, b["z1"])
+            if x1 - x0 > 1e-9 and z1 - z0 > 1e-9:
+                raise SceneError(f"{where}: overlaps [[fluid.block]] #{m + 1} over x {x0:g}..{x1:g} m, z {z0:g}..{z1:g} m "
+                                 "(water particles would sit on each other): let the blocks meet, not overlap")
         blocks.append(WaterBox(b["x0"], b["x1"], b["z0"], b["z1"]))
     return blocks
 

@@ -168,13 +168,16 @@ def sphere(radius):
 
 
 def custom(centres, radii, outline):
-    """Spheres at ``centres`` (n, 2) with ``radii`` (n,), and the counter-clockwise
-    polygon ``outline`` that gives area, centroid and inertia; everything is shifted
-    so that the centroid of the outline is the body origin."""
+    """Spheres at ``centres`` (n, 2) with ``radii`` (n,: one per centre, or one number for
+    all), and the counter-clockwise polygon ``outline`` that gives area, centroid and
+    inertia; everything is shifted so that the centroid of the outline is the body origin."""
     centres = np.atleast_2d(np.asarray(centres, dtype=float))
-    radii = np.broadcast_to(np.asarray(radii, dtype=float), (len(centres),)).copy()
     if centres.shape[1] != 2 or len(centres) == 0:
         raise ValueError(f"custom: centres must be an (n, 2) array, got shape {centres.shape}")
+    radii = np.asarray(radii, dtype=float)
+    if radii.ndim == 1 and len(radii) != len(centres):
+        raise ValueError(f"custom: {len(centres)} sphere centres but {len(radii)} radii: give one radius per centre")
+    radii = np.broadcast_to(radii, (len(centres),)).copy()
     if np.any(~np.isfinite(radii)) or np.any(radii <= 0.0):
         raise ValueError("custom: every radius must be positive")
     area, c, j = polygon_properties(outline)

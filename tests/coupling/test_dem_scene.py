@@ -93,6 +93,10 @@ def test_dem_scene_writes_bodies_and_the_floor_carries_the_weight(tmp_path):
     (("x = 0.2", "x = 0.1"), "block 'cross' overlaps block 'box' at the start"),
     (("z = 0.03", "z = 0.01"), "block 'cross' overlaps wall"),
     (("[solids]", "[solid]"), "unknown section [solid] (did you mean 'solids'?)"),
+    (('shape = "box"\ndensity = 2400.0\nwidth = 0.04\nheight = 0.02\nspacing = 0.005',
+      'shape = "custom"\ndensity = 2400.0\ncentres = [[-0.01, 0.0], [0.01, 0.0]]\nradii = [0.005]\n'
+      'outline = [[-0.02, -0.01], [0.02, -0.01], [0.02, 0.01], [-0.02, 0.01]]'),
+     "2 sphere centres but 1 radii: give one radius per centre"),
 ])
 def test_bad_blocks_exit_2_with_message_and_no_file(tmp_path, capsys, edit, expect):
     out = tmp_path / "bad.h5"

@@ -21,6 +21,8 @@ def _run(tmp_path, scene_path, *extra):
     (("x1 = 0.4\nz0 = 0.0\nz1 = 0.2", "x1 = 0.6\nz0 = 0.0\nz1 = 0.2"), "[[fluid.block]] #1: water outside the walls"),
     (("[output]", "[outptu]"), "unknown section [outptu] (did you mean 'output'?)"),
     (("dx = 0.04", "dx = 0.04\nbeta_min = 1.5"), "[fluid] beta_min: must be within 0..1 (a fraction of c0), got 1.5"),
+    (("[[wall]]", "[[fluid.block]]\nx0 = 0.2\nx1 = 0.4\nz0 = 0.1\nz1 = 0.3\n\n[[wall]]"),
+     "[[fluid.block]] #2: overlaps [[fluid.block]] #1 over x 0.2..0.4 m, z 0.1..0.2 m"),
 ])
 def test_bad_scene_exits_2_with_message_and_no_file(tmp_path, capsys, edit, expect):
     path = write_tank(tmp_path)
