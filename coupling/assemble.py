@@ -29,19 +29,24 @@ def _walls(scene, path):
     return walls
 
 
+def water_blocks(scene, path):
+    """The scene's [[fluid.block]] tables; a [fluid] with none is refused."""
+    if not scene["fluid"]["block"]:
+        raise SceneError(f"{path}: [fluid] needs at least one [[fluid.block]] of water")
+    return scene["fluid"]["block"]
+
+
 def _blocks(scene, path, walls):
     from fluid.geometry import WaterBox
 
-    f = scene["fluid"]
-    if not f["block"]:
-        raise SceneError(f"{path}: [fluid] needs at least one [[fluid.block]] of water")
+    f, water = scene["fluid"], water_blocks(scene, path)
     if not walls:
         raise SceneError(f"{path}: [fluid] needs [[wall]]s to hold the water")
     bounds = [w.bounds() for w in walls]
     xmin, xmax = min(b[0] for b in bounds), max(b[1] for b in bounds)
     zmin = min(b[2] for b in bounds)
     blocks = []
-    for n, b in enumerate(f["block"]):
+    for n, b in enumerate(water):
         where = f"{path}: [[fluid.block]] #{n + 1}"
         if not (b["x0"] < b["x1"] and b["z0"] < b["z1"]):
             raise SceneError(f"{where}: needs x0 < x1 and z0 < z1")
@@ -85,7 +90,6 @@ def build_fluid(scene, path="<scene>", moving=()):
     return solver, _probes(scene, path, solver, blocks)
 
 
-
 MIN_L_DX, MIN_H_DX = 10.0, 0.5
 
 
@@ -111,6 +115,7 @@ def _check_wave(wm, dx, g, where):
         raise SceneError(f"{where}: the wave (H = {H:g} m, L = {L:.3g} m) is {H / dx:.2g} dx high and {L / dx:.3g} dx "
                          f"long at dx = {dx:g} m: the spacing cannot resolve it (docs/wavemaker.md asks for H/dx ≥ 10; "
                          f"refused under H/dx {MIN_H_DX:g} or L/dx {MIN_L_DX:g})")
+
 
 def _wave_parts(scene, path, blocks):
     """The piston of [wavemaker] and the damping zones of [[sponge]]: (pistons, zones).

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import __version__, checkpoint
-from .assemble import body_entries, build_fluid, build_solids, dem_wall_points
+from .assemble import body_entries, build_fluid, build_solids, dem_wall_points, water_blocks
 from .output import Output
 from fluid.errors import Unstable
 from .scene import SceneError, to_toml
@@ -34,8 +34,6 @@ class Simulation:
         blocks = body_entries(scene, path) if has_solids else []
         if has_solids and not blocks:
             raise SceneError(f"{path}: [solids] needs at least one [[body]]")
-        if has_fluid and not scene["fluid"]["block"]:
-            raise SceneError(f"{path}: [fluid] needs at least one [[fluid.block]] of water")
         if has_fluid and has_solids:
             self._couple(scene, path, blocks)
         elif has_fluid:
@@ -51,11 +49,12 @@ class Simulation:
     def _couple(self, scene, path, blocks):
         from .coupler import Coupler
 
+        first = water_blocks(scene, path)[0]          # the water's lattice, which the blocks' particles join
         free = [b for b in blocks if not b.fixed]
         self.solids = build_solids(scene, path, free) if free else None
         self.coupler = Coupler(self.solids, [b.name for b in blocks], [b.shape.outline for b in blocks],
                                [b.pose for b in blocks], [b.fixed for b in blocks], [b.release for b in blocks],
-                               lattice=(scene["fluid"]["block"][0]["x0"], scene["fluid"]["block"][0]["z0"]))
+                               lattice=(first["x0"], first["z0"]))
         self.fluid, self.probes = build_fluid(scene, path, moving=self.coupler.entries)
         self.coupler.attach(self.fluid)
         self.domain = self.fluid.domain

@@ -14,6 +14,18 @@ def pytest_configure(config):
         os.environ["NUMBA_NUM_THREADS"] = str(max(1, (os.cpu_count() or 1) // int(workers)))
 
 
+@pytest.fixture(scope="module")
+def one_thread():
+    """One numba thread for a test module whose scenes hold a few hundred to a few thousand
+    particles, where one thread runs faster than two (and much faster on shared cores)."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    yield
+    numba.set_num_threads(before)
+
+
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
     """Measured values recorded with ``record_property`` as plain Python numbers and lists,

@@ -19,6 +19,7 @@ from fluid.packing import spacing
 from fluid.particles import BODY, FLUID, WALL
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
+pytestmark = pytest.mark.usefixtures("one_thread")
 G = 9.81
 
 
@@ -40,17 +41,6 @@ def run(sim, each_step=None):
 def fluid_of(sim):
     P = sim.fluid.particles
     return P, P.kind == FLUID
-
-
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    """Scenes of a few hundred to a few thousand particles: one numba thread is faster."""
-    import numba
-
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(before)
 
 
 def still_tank(t_end, dx):

@@ -4,7 +4,6 @@ kd = 1.11 (docs/references.md §1) in d = 0.2 m: T = 0.949 s, L = 1.131 m, H = 0
 with the [fluid] defaults. Every run checks, after every step, that no fluid particle
 reaches the paddle's first row of particles (dx/2 behind its face)."""
 import numpy as np
-import pytest
 
 from coupling.flume import D, H, T, return_time, standing_flume
 from coupling.runner import Simulation
@@ -46,18 +45,6 @@ L = WAVE.L
 def check_paddle(gap, dx):
     """No fluid particle ever reached the paddle's first row of particles, dx/2 behind the face."""
     assert gap > -0.5 * dx, f"fluid reached {-gap / dx:.2f} dx behind the paddle face"
-
-
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    """These flumes hold 1,000-1,500 particles: one numba thread runs them faster than two
-    (and much faster when the cores are shared)."""
-    import numba
-
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(before)
 
 
 def wall_flume(folder, absorption, periods):

@@ -1,6 +1,7 @@
 """Slow, obviously-right numpy twins of the fluid kernels (O(N²), no neighbour search),
 written from the formulas in the docstrings of fluid/rates.py, fluid/boundary.py,
-fluid/kernels.py and the shifting density change of fluid/shifting.py. Tests compare the fast kernels against them."""
+fluid/kernels.py and the shifting density change of fluid/shifting.py. Tests compare the
+fast kernels against them."""
 import numpy as np
 
 

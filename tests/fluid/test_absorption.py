@@ -6,7 +6,9 @@ import pytest
 from coupling.flume import H, T
 from coupling.waves import analyse, heights_in_windows
 
-from .flumes import RETURN, check_paddle, one_thread, wall_flume  # noqa: F401 (one_thread: autouse)
+from .flumes import RETURN, check_paddle, wall_flume
+
+pytestmark = pytest.mark.usefixtures("one_thread")       # the flumes hold 1,000-1,500 particles
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,9 @@ import pytest
 from coupling.flume import D, H, T, flume
 from coupling.waves import analyse, harmonics, node_position
 
-from .flumes import DX, L, RETURN, check_paddle, one_thread, run_flume  # noqa: F401 (one_thread: autouse)
+from .flumes import DX, L, RETURN, check_paddle, run_flume
+
+pytestmark = pytest.mark.usefixtures("one_thread")       # the flumes hold 1,000-1,500 particles
 
 
 def progressive_flume(folder):
