@@ -24,6 +24,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from coupling.summary import per_wave_peaks, running_mean, summarize  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater.toml"
 OUT = ROOT / "docs" / "validation"
@@ -33,13 +35,6 @@ SLOPE = {"p5": 1.8, "p6": 2.2, "p7": 3.2}
 SMOOTH = 5            # samples (probe_dt = 2 ms) in the running mean of the pressure peaks
 SETTLED = 10.0        # s, from when the wave train at the slope is steady (the gauge table)
 WINDOWS = (1, 5, 10, 25, 50)   # running means (samples) of the crown-wall filter table
-
-
-def per_wave_peaks(t, p, period, samples):
-    """Each period's peak (windows of ``period`` from SETTLED) of the running mean over ``samples``."""
-    smooth = np.convolve(p, np.ones(samples) / samples, mode="same")
-    starts = np.arange(SETTLED, t[-1] - period + 1e-9, period)
-    return smooth, [smooth[(t >= a) & (t < a + period)].max() for a in starts]
 
 
 def snapshots(f, times, name):
@@ -122,9 +117,10 @@ def report(h5, threads=None):
                 t, p = g["t"][:], g["value"][:] / 1e3
                 ax.plot(t, p, lw=0.7, label=n)
                 late = t > 2.0
-                smooth, per_wave = per_wave_peaks(t, p, period, SMOOTH)
+                smooth = running_mean(p, SMOOTH)
+                per_wave = per_wave_peaks(t, smooth, period, SETTLED)
                 rows.append((n, g.attrs["x"], g.attrs["z"], p[late].max(), smooth[late].max(),
-                             np.median(per_wave) if per_wave else np.nan, p[late].min()))
+                             np.median(per_wave) if per_wave.size else np.nan, p[late].min()))
             ax.legend(fontsize=7, ncol=7)
             ax.set_ylabel("p (kPa)")
             ax.grid(alpha=0.3)
@@ -160,8 +156,8 @@ def report(h5, threads=None):
         for n, (_, measured) in CROWN.items():
             g = f["probes"][n]
             t, p = g["t"][:], g["value"][:] / 1e3
-            waves = [per_wave_peaks(t, p, period, k)[1] for k in WINDOWS]
-            medians = [np.median(w) if w else np.nan for w in waves]
+            waves = [per_wave_peaks(t, running_mean(p, k), period, SETTLED) for k in WINDOWS]
+            medians = [np.median(w) if w.size else np.nan for w in waves]
             lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in medians) + f" | {measured} |")
         lines.append("")
         names = sorted(f["bodies"])
@@ -170,15 +166,14 @@ def report(h5, threads=None):
                   "![blocks](breakwater_blocks.png)", "",
                   "| block | largest displacement (mm) | largest rotation (deg) | largest fluid force (N/m) |",
                   "|---|---|---|---|"]
+        blocks = summarize(h5)["bodies"]
         for n in names:
             b = f["bodies"][n]
-            t = b["t"][:]
-            d = np.hypot(b["x"][:] - b["x"][0], b["z"][:] - b["z"][0])
-            rot = np.degrees(np.abs(b["theta"][:] - b["theta"][0]))
-            force = np.hypot(b["fluid_fx"][:], b["fluid_fz"][:])
-            axes[0].plot(t, 1e3 * d, lw=0.7)
-            axes[1].plot(t, force, lw=0.7)
-            lines.append(f"| {n} | {1e3 * d.max():.2f} | {rot.max():.2f} | {force.max():.1f} |")
+            axes[0].plot(b["t"][:], 1e3 * np.hypot(b["x"][:] - b["x"][0], b["z"][:] - b["z"][0]), lw=0.7)
+            axes[1].plot(b["t"][:], np.hypot(b["fluid_fx"][:], b["fluid_fz"][:]), lw=0.7)
+            s = blocks[n]
+            lines.append(f"| {n} | {1e3 * s['displacement_m']:.2f} | {s['rotation_deg']:.2f} | "
+                         f"{s['fluid_force_N_per_m']:.1f} |")
         axes[0].set_ylabel("displacement (mm)")
         axes[1].set_ylabel("|fluid force| (N/m)")
         axes[1].set_xlabel("t (s)")

@@ -1,8 +1,10 @@
 """The `sphdem` command: `sphdem run SCENE -o OUT.h5 [--set section.key=value ...]
 [--checkpoint-every TIME]`, `sphdem run [SCENE] --resume OUT.h5`, `sphdem check SCENE`,
-`sphdem bench TARGET [OPTIONS]` (a benchmark of the source tree's benchmarks/ folder).
-Exit codes: 0 done, 2 bad scene, refused resume (nothing written) or no benchmarks folder,
-3 unstable, 130 / 143 stopped by SIGINT / SIGTERM (after writing a checkpoint)."""
+`sphdem summary OUT.h5 [--json|--csv]`, `sphdem plot OUT.h5 [-o DIR]`, `sphdem sweep SCENE
+--vary SECTION.KEY=V1,V2,...`, `sphdem bench TARGET [OPTIONS]` (a benchmark of the source
+tree's benchmarks/ folder). Exit codes: 0 done, 2 bad scene, bad output file, refused
+resume (nothing written) or no benchmarks folder, 3 unstable, 1 a sweep in which a
+member failed (its table says which and why), 130 / 143 stopped by SIGINT / SIGTERM (after writing a checkpoint)."""
 import argparse
 import importlib.util
 import math
@@ -12,6 +14,7 @@ import sys
 from pathlib import Path
 
 from . import checkpoint
+from .plot import FIELDS
 from .scene import SceneError, load_scene
 
 UNITS = {"s": 1.0, "min": 60.0, "h": 3600.0}
@@ -44,6 +47,20 @@ def threads(text: str) -> int:
     return n
 
 
+def numbers(count=None):
+    """An argparse type: comma-separated numbers (exactly ``count`` of them if given)."""
+    def parse(text):
+        try:
+            values = [float(v) for v in text.split(",")]
+        except ValueError:
+            values = []
+        if not values or (count and len(values) != count) or not all(map(math.isfinite, values)):
+            what = f"{count} comma-separated numbers" if count else "comma-separated numbers"
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+        return values
+    return parse
+
+
 def _parser():
     ap = argparse.ArgumentParser(prog="sphdem", description="2D SPH-DEM wave flume")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -63,6 +80,32 @@ def _parser():
     c = sub.add_parser("check", help="validate a scene and describe what it builds")
     c.add_argument("scene")
     c.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    s = sub.add_parser("summary", help="the numbers of a run: wave heights, pressure peaks, block motion")
+    s.add_argument("output", metavar="OUT.h5")
+    fmt = s.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help="as JSON (SI units; the keys name them)")
+    fmt.add_argument("--csv", action="store_true", help="as one CSV row with a header")
+    s.add_argument("--from", dest="t0", type=float, metavar="T0", help="start every window at T0 (s) "
+                   "(default: when the wave train is established at each probe; t = 0 without a wavemaker)")
+    s.add_argument("--filter", type=float, default=0.0, metavar="SECONDS",
+                   help="running mean over this time on the pressures before their peaks (default 0: none)")
+    p = sub.add_parser("plot", help="figures of a run: probes, blocks, particle frames, a movie")
+    p.add_argument("output", metavar="OUT.h5")
+    p.add_argument("-o", "--folder", help="folder for the figures (default: beside OUT.h5)")
+    p.add_argument("--frames", type=numbers(), metavar="T1,T2,...", help="times (s) of the frames to draw "
+                   "(the nearest written frame to each; default: six spread over the run)")
+    p.add_argument("--window", type=numbers(4), metavar="X0,X1,Z0,Z1", help="the part of the flume drawn (m)")
+    p.add_argument("--field", choices=sorted(FIELDS), default="p", help="what colours the water (default p)")
+    p.add_argument("--movie", action="store_true", help="an MP4 (GIF without ffmpeg) of the frames")
+    w = sub.add_parser("sweep", help="run the cartesian product of scene values on Dask, one table of results")
+    w.add_argument("scene")
+    w.add_argument("--vary", action="append", required=True, metavar="SECTION.KEY=V1,V2,...",
+                   help="a key and its values; several --vary give every combination")
+    w.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="a key for every member")
+    w.add_argument("-o", "--folder", help="folder of the members' outputs and sweep.csv (default: NAME_sweep here)")
+    w.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 "
+                   "(default: a local cluster on this machine)")
+    w.add_argument("--workers", type=threads, help="runs at once on the local cluster (default: one per core)")
     b = sub.add_parser("bench", help="run a benchmark of the source tree (accuracy: benchmarks/accuracy_cost.py)")
     b.add_argument("target", choices=sorted(BENCH_TARGETS))
     b.add_argument("options", nargs=argparse.REMAINDER, help="passed to the benchmark (try: sphdem bench accuracy -h)")
@@ -87,6 +130,18 @@ def main(argv=None) -> int:
     if args.command == "bench":
         return bench(args.target, args.options)
     try:
+        if args.command == "summary":
+            return _summary(args)
+        if args.command == "plot":
+            from .plot import FrameOptions, plot
+
+            opts = FrameOptions(times=args.frames, window=args.window and tuple(args.window), field=args.field,
+                                movie=args.movie)
+            for path in plot(args.output, args.folder, opts):
+                print(path)
+            return 0
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "check":
             from .runner import Simulation
 
@@ -126,6 +181,40 @@ def main(argv=None) -> int:
     except SceneError as err:
         print(f"sphdem: error: {err}", file=sys.stderr)
         return 2
+
+
+def _summary(args) -> int:
+    from .summary import flat, summarize, to_json, to_text
+
+    s = summarize(args.output, args.t0, args.filter)
+    if args.json:
+        print(to_json(s))
+    elif args.csv:
+        import csv
+
+        row = flat(s)
+        writer = csv.DictWriter(sys.stdout, fieldnames=list(row))
+        writer.writeheader()
+        writer.writerow(row)
+    else:
+        print(to_text(s))
+    return 0
+
+
+def _sweep(args) -> int:
+    from .sweep import parse_vary, sweep
+
+    varies = [parse_vary(v) for v in args.vary]
+    keys = [k for k, _ in varies]
+    if len(set(keys)) < len(keys):
+        raise SceneError(f"--vary: a key is given twice ({', '.join(keys)}): give its values once, comma-separated")
+    rows, ran, folder = sweep(args.scene, varies, args.folder, args.scheduler, args.workers, args.set)
+    for row in rows:
+        print(f"{row['member']}: {row['status']}" + (f" (exit {row['exit_code']}: {row['message']})"
+                                                      if row["status"] != "complete" else ""))
+    print(f"sphdem: sweep: {len(rows)} members, {ran} run now, {sum(r['status'] == 'complete' for r in rows)} "
+          f"complete; table {folder / 'sweep.csv'}", file=sys.stderr)
+    return 0 if all(r["status"] == "complete" for r in rows) else 1
 
 
 if __name__ == "__main__":

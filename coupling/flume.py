@@ -41,6 +41,8 @@ absorption = {absorption}
 {wavemaker_extra}
 {sponge}
 {gauges}
+[output]
+probe_dt = {probe_dt}
 """
 
 # The test wave: the paper's kd = 1.11 (docs/references.md §1) in d = 0.2 m, L = 1.131 m, H/d = 0.2.
@@ -52,7 +54,8 @@ def flume(folder, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=
     """Write ``folder``/``name``.toml: paddle face at x = 0, water 0..length, depth d, still
     water at z = 0, gauges {name: x}; ``end`` "wall" (reflecting) or "sponge" (a damping zone
     over the last ``sponge`` wavelengths, in front of the wall, σ_max = ``strength``);
-    ``fluid``: [fluid] keys (TOML values as text) over the defaults. Returns the path."""
+    ``fluid``: [fluid] keys (TOML values as text) over the defaults; probes sampled 200
+    times a period. Returns the path."""
     L = LinearWave(H, T, d).L
     zone = (f"[[sponge]]\nx0 = {length - sponge * L}\nx1 = {length}\nstrength = {strength}\n"
             if end == "sponge" else "")
@@ -60,7 +63,7 @@ def flume(folder, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=
     settings = "\n".join(f"{k} = {v}" for k, v in (fluid or {}).items())
     text = SCENE.format(t_end=t_end, dx=dx, d=d, fluid=settings, length=length, bed=-d, top=0.6 * d, H=H, T=T,
                         absorption=str(absorption).lower(), wavemaker_extra=wavemaker_extra, sponge=zone,
-                        gauges=probes)
+                        gauges=probes, probe_dt=T / 200)
     path = folder / f"{name}.toml"
     path.write_text(textwrap.dedent(text))
     return path

@@ -152,17 +152,19 @@ class Simulation:
 
 
 def run(scene, out_path, scene_path="<scene>", progress=True, checkpoint_every=checkpoint.EVERY,
-        resume=None) -> int:
+        resume=None, observe=None) -> int:
     """Run a validated scene to run.t_end, writing ``out_path`` and a checkpoint beside it every
     ``checkpoint_every`` seconds of wall time (0: only when interrupted); returns the exit code.
-    ``resume``: a checkpoint (``checkpoint.load``) to continue from, appending to ``out_path``."""
+    ``resume``: a checkpoint (``checkpoint.load``) to continue from, appending to ``out_path``.
+    ``observe``: called with the Simulation after every step, for a diagnostic the output
+    does not hold."""
     sim = Simulation(scene, scene_path)
     try:
         if resume is None:
             checkpoint.discard(out_path)       # a fresh run replaces the output and its checkpoint
         else:
             checkpoint.restore(sim, resume)
-        return _loop(sim, scene, out_path, progress, checkpoint_every, resume)
+        return _loop(sim, scene, out_path, progress, checkpoint_every, resume, observe)
     finally:
         sim.close()
 
@@ -186,7 +188,7 @@ class _Interrupt:
             signal.signal(s, handler)
 
 
-def _loop(sim, scene, out_path, progress, every, saved):
+def _loop(sim, scene, out_path, progress, every, saved, observe):
     t_end, o = scene["run"]["t_end"], scene["output"]
     frame_dt = o["dt"] or t_end / 20
     out = Output(out_path, to_toml(scene), __version__, sim.probes, sim.body_names,
@@ -211,6 +213,8 @@ def _loop(sim, scene, out_path, progress, every, saved):
         try:
             while sim.t < t_end * eps:
                 dt = sim.step()
+                if observe is not None:
+                    observe(sim)
                 out.log_step(sim.steps, sim.t, dt, time.perf_counter() - start)
                 if sim.probes and sim.t >= due["probe"] * eps:
                     out.sample(sim.probes, sim.sample(), sim.t)

@@ -6,35 +6,36 @@ reaches the paddle's first row of particles (dx/2 behind its face)."""
 import numpy as np
 
 from coupling.flume import D, H, T, return_time, standing_flume
-from coupling.runner import Simulation
+from coupling.runner import run
 from coupling.scene import load_scene
+from coupling.waves import read_gauges
 from fluid.particles import FLUID
 from fluid.wavemaker import LinearWave
 
 
-def run_flume(path, every=10):
-    """Run a flume scene; return ({gauge: (t, η)}, the paddle, the smallest distance of a
-    fluid particle in front of the paddle face over all steps, the largest face excursion)."""
-    scene = load_scene(path)
-    sim = Simulation(scene, str(path))
-    f = sim.fluid
-    (paddle,) = f.moving
-    t, series = [], {p.name: [] for p in sim.probes}
-    series["paddle_x"], series["paddle_eta"] = [], []
-    gap, excursion = np.inf, 0.0
-    while sim.t < scene["run"]["t_end"]:
-        sim.step()
-        P = f.particles
-        gap = min(gap, float(P.x[P.kind == FLUID].min()) - paddle.x)
-        excursion = max(excursion, abs(paddle.x - paddle.x0))
-        if f.steps % every == 0:
-            t.append(sim.t)
-            for p, v in zip(sim.probes, sim.sample()):
-                series[p.name].append(v)
-            series["paddle_x"].append(paddle.x)
-            series["paddle_eta"].append(paddle.eta_m)
-    t = np.array(t)
-    return {k: (t, np.array(v)) for k, v in series.items()}, paddle, gap, excursion, f.dx
+class PaddleWatch:
+    """After every step: the smallest distance of a fluid particle in front of the paddle
+    face, and the face's largest excursion from its mean position."""
+
+    def __init__(self):
+        self.gap, self.excursion, self.dx = np.inf, 0.0, None
+
+    def __call__(self, sim):
+        (paddle,) = sim.fluid.moving
+        P = sim.fluid.particles
+        self.gap = min(self.gap, float(P.x[P.kind == FLUID].min()) - paddle.x)
+        self.excursion = max(self.excursion, abs(paddle.x - paddle.x0))
+        self.dx = sim.fluid.dx
+
+
+def run_flume(path):
+    """Run a flume scene with `sphdem run`'s loop, writing ``path`` with .h5; return ({gauge:
+    (t, η)}, the output file, the smallest distance of a fluid particle in front of the
+    paddle face over all steps, the largest face excursion, dx)."""
+    out = path.with_suffix(".h5")
+    watch = PaddleWatch()
+    assert run(load_scene(path), out, str(path), progress=False, checkpoint_every=0, observe=watch) == 0
+    return read_gauges(out), out, watch.gap, watch.excursion, watch.dx
 
 
 DX = 0.016

@@ -6,9 +6,11 @@ largest stroke: tests/test_stability.py). Active absorption: tests/fluid/test_ab
 import pytest
 
 from coupling.flume import D, H, T, flume
+from coupling.plot import plot
+from coupling.summary import summarize
 from coupling.waves import analyse, harmonics, node_position
 
-from .flumes import DX, L, RETURN, check_paddle, run_flume
+from .flumes import DX, L, RETURN, WAVE, check_paddle, run_flume
 
 pytestmark = pytest.mark.usefixtures("one_thread")       # the flumes hold 1,000-1,500 particles
 
@@ -27,16 +29,27 @@ def progressive(tmp_path_factory):
 
 
 def test_progressive_wave_height_and_period_one_wavelength_from_the_paddle(progressive):
-    """Zero-crossing H within 10 % of the target and T within 2 %, over 4.5-8.5 T (the
-    wave train established at the gauges)."""
-    series, _, gap, _, dx = progressive
-    for name in ("g1", "g1125"):
-        t, eta = series[name]
-        s = analyse(t, eta, 4.5 * T, 8.5 * T)
-        assert s.waves >= 3
-        assert s.H == pytest.approx(H, rel=0.10), (name, s.H / H)
-        assert s.T == pytest.approx(T, rel=0.02), (name, s.T / T)
+    """`sphdem summary` of the run, at both gauges from when the wave train is established
+    there (the two-period ramp, the travel at c_g and one period: 4.3 and 4.5 T) to 8.5 T:
+    zero-crossing H within 10 % of the target and T within 2 %."""
+    _, out, gap, _, dx = progressive
+    gauges = summarize(out)["gauges"]
+    for name, x in (("g1", L), ("g1125", 1.125 * L)):
+        g = gauges[name]
+        assert g["t0_s"] == pytest.approx(2 * T + x / WAVE.cg + T)
+        assert g["waves"] >= 3
+        assert g["H_m"] == pytest.approx(H, rel=0.10), (name, g["H_m"] / H)
+        assert g["T_s"] == pytest.approx(T, rel=0.02), (name, g["T_s"] / T)
     check_paddle(gap, dx)
+
+
+def test_plot_of_the_flume_run(progressive, tmp_path):
+    """`sphdem plot` of a flume run: the probe figure and six frames, each a PNG image."""
+    written = plot(progressive[1], tmp_path)
+    names = sorted(p.name for p in written)
+    assert names[0] == "flume_p_t0.000s.png" and "flume_probes.png" in names and len(names) == 7, names
+    for p in written:
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000, p
 
 
 def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):

@@ -1,0 +1,217 @@
+"""The numbers of a run, read from its output file (docs/output.md): `sphdem summary OUT.h5`.
+
+At each wave gauge the zero-up-crossing wave height and period, at each pressure probe the
+largest peak, the mean and the median of the per-wave peaks, at each front probe the furthest front,
+each block's largest displacement, rotation and fluid force, and the run's steps, wall time
+and particle counts. SI units; the key of every number names its unit.
+
+Waves are counted from when they are established at the instrument: in a scene with a
+wavemaker the window at x starts at t0(x) = t_ramp + (x − x_paddle)/c_g + T, the paddle's
+start-up ramp, the travel of the front of the wave train at the linear group velocity c_g
+and one period for that front to pass; without a wavemaker it starts at t = 0. ``t0``
+overrides it for every instrument.
+
+    from coupling.summary import summarize
+    s = summarize("flume.h5")
+    s["gauges"]["g1"]["H_m"], s["pressures"]["p8"]["median_wave_peak_Pa"]
+"""
+import json
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from fluid.wavemaker import LinearWave
+
+from .scene import SceneError
+from .waves import analyse
+
+KINDS = ("fluid", "wall", "piston", "body")         # /frames/*/kind 0..3
+
+
+def open_output(path):
+    """The sphdem output at ``path``, opened read-only with h5py; SceneError if it is not one."""
+    import h5py
+
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"{path}: no such file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError:
+        raise SceneError(f"{path}: not an HDF5 file (a sphdem output is the .h5 file `sphdem run` writes)") from None
+    if "scene" not in f.attrs or "run" not in f:
+        f.close()
+        raise SceneError(f"{path}: not a sphdem output (no root attribute 'scene' or no /run group)")
+    return f
+
+
+def scene_of(f) -> dict:
+    """The resolved scene the run was started with (root attribute ``scene``)."""
+    return tomllib.loads(f.attrs["scene"])
+
+
+class Windows:
+    """When waves are established at a point (module docstring), and the wave period."""
+
+    def __init__(self, scene, t0=None):
+        self.t0, wm = t0, scene.get("wavemaker")
+        self.wave = None if wm is None else LinearWave(wm["H"], wm["T"], wm["depth"], scene["run"]["gravity"])
+        self.x_paddle = None if wm is None else wm["x0"]
+        self.ramp = 0.0 if wm is None else wm["ramp"] * wm["T"]
+
+    @property
+    def period(self):
+        """The wavemaker's period T (s), None without one."""
+        return None if self.wave is None else self.wave.T
+
+    def start(self, x):
+        """t0 at x (s): the override, or the arrival of the established wave train."""
+        if self.t0 is not None:
+            return self.t0
+        if self.wave is None or x is None or not math.isfinite(x):
+            return 0.0
+        return self.ramp + max(x - self.x_paddle, 0.0) / self.wave.cg + self.wave.T
+
+
+def running_mean(p, samples):
+    """The centred running mean of ``p`` over ``samples`` samples (1: ``p`` itself)."""
+    if samples <= 1:
+        return np.asarray(p, float)
+    return np.convolve(p, np.ones(samples) / samples, mode="same")
+
+
+def per_wave_peaks(t, p, period, t0):
+    """The peak of ``p`` in each whole period from ``t0``: windows [t0 + nT, t0 + (n+1)T)."""
+    starts = np.arange(t0, t[-1] - period + 1e-9, period) if t.size else []
+    return np.array([p[(t >= a) & (t < a + period)].max() for a in starts])
+
+
+def _pressure(g, windows, filter_s):
+    t, p = g["t"][:], g["value"][:]
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    samples = max(1, round(filter_s / dt)) if dt > 0 else 1
+    p = running_mean(p, samples)
+    t0 = windows.start(float(g.attrs["x"]))
+    late = t >= t0
+    peaks = per_wave_peaks(t, p, windows.period, t0) if windows.period else np.empty(0)
+    return {"x_m": float(g.attrs["x"]), "z_m": float(g.attrs["z"]), "t0_s": t0,
+            "peak_Pa": float(p[late].max()) if late.any() else math.nan,
+            "mean_Pa": float(p[late].mean()) if late.any() else math.nan,
+            "median_wave_peak_Pa": float(np.median(peaks)) if peaks.size else math.nan,
+            "waves": int(peaks.size)}
+
+
+def _gauge(g, windows, swl):
+    t, eta = g["t"][:], g["value"][:] - swl
+    t0 = windows.start(float(g.attrs["x"]))
+    s = analyse(t, eta, t0)
+    return {"x_m": float(g.attrs["x"]), "t0_s": t0, "H_m": s.H, "T_s": s.T, "waves": s.waves,
+            "eta_max_m": s.eta_max, "eta_min_m": s.eta_min, "mean_m": s.mean}
+
+
+def _front(g):
+    v = g["value"][:]
+    v = v[np.isfinite(v)]
+    return {"furthest_m": float(v.max()) if v.size else math.nan,
+            "final_m": float(v[-1]) if v.size else math.nan}
+
+
+def _body(b, windows):
+    t = b["t"][:]
+    x, z, theta = b["x"][:], b["z"][:], b["theta"][:]
+    d = np.hypot(x - x[0], z - z[0])
+    out = {"displacement_m": float(d.max()), "rotation_deg": float(np.degrees(np.abs(theta - theta[0])).max()),
+           "final_x_m": float(x[-1]), "final_z_m": float(z[-1]), "final_theta_deg": float(np.degrees(theta[-1]))}
+    if "fluid_fx" in b:
+        fx, fz = b["fluid_fx"][:], b["fluid_fz"][:]
+        late = t >= windows.start(float(x[0]))
+        out.update(fluid_force_N_per_m=float(np.hypot(fx, fz).max()),
+                   mean_fluid_fx_N_per_m=float(fx[late].mean()) if late.any() else math.nan,
+                   mean_fluid_fz_N_per_m=float(fz[late].mean()) if late.any() else math.nan)
+    return out
+
+
+def summarize(path, t0=None, filter_s=0.0) -> dict:
+    """The numbers of the run in ``path`` (module docstring). ``t0`` (s): start every window
+    there; ``filter_s`` (s): a running mean of that length over each pressure series
+    before its peaks are taken (0: the samples as written)."""
+    with open_output(path) as f:
+        scene = scene_of(f)
+        windows = Windows(scene, t0)
+        steps = f["run/step"]
+        run = {"name": scene["run"]["name"], "status": str(f.attrs["status"]), "version": str(f.attrs["version"]),
+               "t_s": float(f["run/t"][-1]) if steps.size else 0.0, "steps": int(steps[-1]) if steps.size else 0,
+               "wall_s": float(f["run/wall_s"][-1]) if steps.size else 0.0}
+        frames = sorted(f.get("frames", {}))
+        if frames:
+            kind = f[f"frames/{frames[0]}/kind"][:]
+            run.update({f"{k}_particles": int(np.sum(kind == i)) for i, k in enumerate(KINDS)})
+            if run["wall_s"] > 0 and scene.get("fluid"):
+                run["particle_steps_per_s"] = run["fluid_particles"] * run["steps"] / run["wall_s"]
+        out = {"file": str(path), "run": run, "windows": {"period_s": windows.period, "filter_s": filter_s},
+               "gauges": {}, "pressures": {}, "fronts": {}, "bodies": {}}
+        swl = scene["wavemaker"]["swl"] if scene.get("wavemaker") else 0.0
+        for name, g in f.get("probes", {}).items():
+            kind = g.attrs["kind"]
+            if kind == "elevation":
+                out["gauges"][name] = _gauge(g, windows, swl)
+            elif kind == "pressure":
+                out["pressures"][name] = _pressure(g, windows, filter_s)
+            else:
+                out["fronts"][name] = _front(g)
+        for name, b in f.get("bodies", {}).items():
+            if b["t"].size:
+                out["bodies"][name] = _body(b, windows)
+    return out
+
+
+def flat(summary) -> dict:
+    """One row of a table: {"run.steps": ..., "gauges.g1.H_m": ..., ...}."""
+    row = {"file": summary["file"]}
+    for group in ("run", "windows"):
+        row.update({f"{group}.{k}": v for k, v in summary[group].items()})
+    for group in ("gauges", "pressures", "fronts", "bodies"):
+        for name, values in summary[group].items():
+            row.update({f"{group}.{name}.{k}": v for k, v in values.items()})
+    return row
+
+
+def to_json(summary) -> str:
+    """JSON text; NaN (no complete wave, a dry gauge) becomes null."""
+    def clean(v):
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        return None if isinstance(v, float) and not math.isfinite(v) else v
+    return json.dumps(clean(summary), indent=2)
+
+
+def to_text(summary) -> str:
+    """The summary for a terminal: pressures in kPa, displacements in mm, forces in N/m."""
+    r = summary["run"]
+    lines = [f"{summary['file']}: {r['name']}, {r['status']}, t = {r['t_s']:.4g} s in {r['steps']} steps, "
+             f"{r['wall_s']:.1f} s wall time"
+             + (f", {r['fluid_particles']} fluid particles ({r['particle_steps_per_s'] / 1e6:.3g} M particle-steps/s)"
+                if "particle_steps_per_s" in r else "")]
+    w = summary["windows"]
+    if summary["gauges"]:
+        lines.append("wave gauges (zero up-crossing, from t0):")
+        for n, g in summary["gauges"].items():
+            lines.append(f"  {n:>10s}  x = {g['x_m']:7.3f} m  t0 = {g['t0_s']:6.2f} s  H = {g['H_m']:.4f} m  "
+                         f"T = {g['T_s']:.3f} s  ({g['waves']} waves)")
+    if summary["pressures"]:
+        how = f", after a {1e3 * w['filter_s']:g} ms running mean" if w["filter_s"] else ""
+        lines.append(f"pressure probes (from t0{how}):")
+        for n, p in summary["pressures"].items():
+            lines.append(f"  {n:>10s}  x = {p['x_m']:7.3f} m  z = {p['z_m']:7.3f} m  peak = {p['peak_Pa'] / 1e3:7.3f} kPa"
+                         f"  median per-wave peak = {p['median_wave_peak_Pa'] / 1e3:7.3f} kPa  ({p['waves']} waves)")
+    for n, fr in summary["fronts"].items():
+        lines.append(f"front {n}: furthest x = {fr['furthest_m']:.4f} m, final {fr['final_m']:.4f} m")
+    if summary["bodies"]:
+        lines.append("blocks:")
+        for n, b in summary["bodies"].items():
+            force = (f"  largest fluid force {b['fluid_force_N_per_m']:8.2f} N/m" if "fluid_force_N_per_m" in b else "")
+            lines.append(f"  {n:>10s}  largest displacement {1e3 * b['displacement_m']:8.2f} mm  "
+                         f"rotation {b['rotation_deg']:7.2f} deg{force}")
+    return "\n".join(lines)

@@ -1,0 +1,81 @@
+"""`sphdem summary` and `sphdem plot` on a coupled run: cases/floating_box.toml at dx = 0.04 m
+for its 3 s (a box of density 500 kg/m³, 0.2 m × 0.1 m, released 3 cm above its floating
+position); and both refuse a file that is not a sphdem output. The summary of a wave flume
+is tested on the progressive-wave run (tests/fluid/test_wave_flume.py)."""
+import csv
+import io
+import json
+from pathlib import Path
+
+import h5py
+import pytest
+
+from coupling.cli import main
+
+CASE = Path(__file__).parents[2] / "cases" / "floating_box.toml"
+RHO_BOX, WIDTH, HEIGHT, G = 500.0, 0.2, 0.1, 9.81
+WEIGHT = RHO_BOX * WIDTH * HEIGHT * G                  # N/m
+RISE = 0.03            # released with its bottom at 0.28 m; it floats with it at 0.30 − 0.05 m
+
+
+@pytest.fixture(scope="module")
+def box(tmp_path_factory):
+    out = tmp_path_factory.mktemp("box") / "box.h5"
+    assert main(["run", str(CASE), "-o", str(out), "--set", "fluid.dx=0.04", "-q"]) == 0
+    return out
+
+
+def summary_json(path, capsys):
+    assert main(["summary", str(path), "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_summary_of_a_floating_box(box, capsys):
+    """The box's numbers: its largest displacement lies between the 3 cm it falls to its
+    floating position and twice that (no energy gained); it does not turn (stable, (B/h)² = 4
+    > 6 s(1 − s) = 1.5); and the fluid's mean vertical force over the run is its weight
+    within 3 % (momentum: the mean of F − W is m Δw / t_end, under 1 % for heave speeds up to
+    0.3 m/s)."""
+    s = summary_json(box, capsys)
+    b = s["bodies"]["box"]
+    assert RISE <= b["displacement_m"] <= 2 * RISE, b["displacement_m"]
+    assert b["rotation_deg"] < 1.0
+    assert b["mean_fluid_fz_N_per_m"] == pytest.approx(WEIGHT, rel=0.03)
+    assert s["run"]["status"] == "complete" and s["run"]["t_s"] == pytest.approx(3.0, abs=1e-3)
+    assert s["run"]["fluid_particles"] > 0 and s["run"]["body_particles"] > 0
+
+
+def test_summary_as_one_csv_row(box, capsys):
+    """--csv: a header and one row whose columns are the JSON's numbers."""
+    assert main(["summary", str(box), "--csv"]) == 0
+    rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
+    assert len(rows) == 1
+    assert float(rows[0]["bodies.box.mean_fluid_fz_N_per_m"]) == pytest.approx(WEIGHT, rel=0.03)
+
+
+def test_plot_of_a_coupled_run(box, tmp_path, capsys):
+    """The probe and block figures and the frames asked for, PNG images, and a movie of the frames."""
+    assert main(["plot", str(box), "-o", str(tmp_path), "--frames", "0,1.5,3", "--field", "speed",
+                 "--window", "0.2,0.8,0,0.45"]) == 0
+    names = sorted(Path(p).name for p in capsys.readouterr().out.split())
+    assert names == ["floating_box_bodies.png", "floating_box_probes.png", "floating_box_speed_t0.000s.png",
+                     "floating_box_speed_t1.500s.png", "floating_box_speed_t3.000s.png"], names
+    for name in names:
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["plot", str(box), "-o", str(tmp_path), "--frames", "0,1,2", "--movie"]) == 0
+    (movie,) = [Path(p) for p in capsys.readouterr().out.split() if Path(p).suffix in (".mp4", ".gif")]
+    assert movie.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("command", ["summary", "plot"])
+def test_a_file_that_is_not_a_sphdem_output_is_refused(tmp_path, capsys, command):
+    """Exit 2 and a message naming the file, for text, for HDF5 without a run, and for no file."""
+    text = tmp_path / "notes.h5"
+    text.write_text("not hdf5")
+    other = tmp_path / "other.h5"
+    with h5py.File(other, "w") as f:
+        f["x"] = [1.0]
+    for path, what in ((text, "not an HDF5 file"), (other, "not a sphdem output"), (tmp_path / "none.h5", "no such file")):
+        assert main([command, str(path)]) == 2
+        err = capsys.readouterr().err
+        assert str(path) in err and what in err and "Traceback" not in err, err
