@@ -1,7 +1,8 @@
 """Accuracy against cost: every case with a known reference, over a ladder of
 resolutions and the fluid scheme options; records error, wall time, particles and steps.
-Writes docs/accuracy-cost.md, docs/accuracy-cost.png (error against wall time, Pareto
-front), docs/accuracy-convergence.png (error against spacing, observed order) and
+Writes docs/validation/accuracy_cost.md, docs/validation/accuracy-cost.png (error against
+wall time, Pareto front), docs/validation/accuracy-convergence.png (error against spacing,
+observed order) and
 benchmarks/results/accuracy_cost.csv.
 
     python benchmarks/accuracy_cost.py                 # the default ladder, one numba thread
@@ -61,7 +62,7 @@ KERNELS = {"cubic": 1.3, "wendland": 2.0}
 OPTIONS = [f"{s}/{k}" for s in SCHEMES for k in KERNELS]
 DEM_OPTION = "pybullet"
 CSV = ROOT / "benchmarks" / "results" / "accuracy_cost.csv"
-DOCS = ROOT / "docs"
+DOCS = ROOT / "docs" / "validation"
 
 
 @dataclass
@@ -522,7 +523,7 @@ def report(rows, out, total_wall, argv):
         lines += ["", "Cheapest run reaching each error level (option at spacing, wall time), from the table:", ""]
         lines += [f"- {line}" for line in rec] or ["- no run finished"]
         lines.append("")
-    path = out / "accuracy-cost.md"
+    path = out / "accuracy_cost.md"
     path.write_text("\n".join(lines))
     return path
 
@@ -537,8 +538,8 @@ def main(argv=None):
                     "results in a temporary folder unless --out is given")
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of: {', '.join(CASES)}")
     ap.add_argument("--threads", type=int, default=1, help="numba threads (default 1)")
-    ap.add_argument("--out", help="folder for accuracy-cost.md, the PNGs and accuracy_cost.csv "
-                    "(default: docs/ and benchmarks/results/; rows of cases not run are kept from the CSV)")
+    ap.add_argument("--out", help="folder for accuracy_cost.md, the PNGs and accuracy_cost.csv "
+                    "(default: docs/validation/ and benchmarks/results/; rows of cases not run are kept from the CSV)")
     ap.add_argument("--report", action="store_true", help="run nothing: rewrite the .md and the figures from the CSV")
     args = ap.parse_args(argv)
     names = [n.strip() for n in args.cases.split(",") if n.strip()]

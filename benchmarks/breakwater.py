@@ -104,8 +104,7 @@ def report(h5, threads=None):
                   f"the flume holds {low[1] / low[0]:.2f} times the fluid particles it started with while the "
                   f"mean density went from {rho[0]:.1f} to {rho[1]:.1f} kg/m³. A ratio well above 1 with the "
                   "density unchanged means the particles crowd together under the breaking waves and the mean "
-                  "level falls without any water being lost (1.72 and an 11 cm fall by t = 19 s in the run of "
-                  "2026-12-12, without particle shifting; docs/stability.md).", ""]
+                  "level falls without any water being lost (docs/validation/stability.md).", ""]
         times = [t for t in np.arange(14.0, 15.01, 0.2) if t <= t_end + 1e-9] or list(np.linspace(0.5 * t_end, t_end, 6))
         snapshots(f, times, "breakwater_snapshots.png")
         lines += ["## Flow near the slope (like the paper's Fig. 8)", "", "![snapshots](breakwater_snapshots.png)", ""]

@@ -10,8 +10,9 @@ range of about 0.016 m) and the wall time.
     python benchmarks/standing_wave.py --report OUT.h5 # analyse a run of the case made by
                                                        # `sphdem run` (e.g. in pieces, --resume)
 
-At dx = 0.01 m the flume holds about 43,000 fluid particles and 30 s take about 260,000
-steps: over an hour on two cores.
+At dx = 0.01 m the flume holds about 43,000 fluid particles and 30 s take about 170,000
+steps at the default CFL 0.2 (112,150 steps, 78 min on two threads, at CFL 0.3:
+docs/validation/standing_wave.md).
 """
 import argparse
 import datetime
@@ -43,6 +44,11 @@ def theory(x, wave, x_wall):
     """Linear envelope of the full standing wave, 2H |cos k (x_wall − x)|; at a node the
     second-order range (docs/references.md §1) is the figure to compare with."""
     return 2 * wave.H * abs(math.cos(wave.k * (x_wall - x)))
+
+
+def _shown(args):
+    """The command line as the page shows it: files by their name, not by where they lay."""
+    return [Path(a).name if os.sep in a else a for a in args]
 
 
 def main(argv=None):
@@ -121,7 +127,7 @@ def main(argv=None):
               + f", correction {f['correction']}, {f['kernel']} kernel, h = {f['h_factor']:g} dx, "
               f"wall pressure {f['wall_rule']}")
     lines = ["# Standing wave in the paper's flume (§5, Fig. 5)", "",
-             f"`benchmarks/standing_wave.py{(' ' + ' '.join(argv or sys.argv[1:])) if (argv or sys.argv[1:]) else ''}`, "
+             f"`benchmarks/standing_wave.py{(' ' + ' '.join(_shown(argv or sys.argv[1:]))) if (argv or sys.argv[1:]) else ''}`, "
              f"{datetime.date.today()}, {threads or 'unrecorded'} numba thread(s) on a {os.cpu_count()}-core machine "
              "shared with other jobs. Case `cases/standing_wave.toml`: flume 9.0 m, piston "
              f"at x = {wm['x0']} m with active absorption ({wm['gain']} gain), vertical wall at x = {x_wall:g} m, "

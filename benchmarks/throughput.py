@@ -81,8 +81,8 @@ WALL_RULES = ("extrapolated", "mean")
 
 def measure_breakwater(threads, warm=50, steps=200, batch=20):
     """ms per coupled step of the breakwater at dx = 0.02 m (fluid and DEM blocks) with the
-    defaults and with only the wall rule switched to the paper's (the flume settings the
-    breakwater carried before they became the defaults), timed in alternating batches."""
+    defaults and with only the wall rule switched to the paper's (``fluid.wall_rule =
+    "mean"``), timed in alternating batches."""
     numba.set_num_threads(threads)
     sims = {r: Simulation(load_scene(BREAKWATER, ["fluid.dx=0.02", f'fluid.wall_rule="{r}"']), str(BREAKWATER))
             for r in WALL_RULES}
@@ -158,7 +158,7 @@ def main():
               "cases/breakwater.toml at dx = 0.02 m (fluid and 11 DEM blocks, coupled), 2 threads, 200 steps after 50 "
               "from rest, timed in alternating batches of 20: the defaults (Wendland h = 2 dx, no CSPM, β_min = 0, "
               "shifting carried in continuity, the extrapolated wall) against the same with the paper's wall rule, "
-              "the flume settings the case carried before they became the defaults.", "",
+              "`fluid.wall_rule = \"mean\"`.", "",
               "| wall rule | particles | ms per step | M particle-steps/s |", "|---|---|---|---|"]
     lines += [f"| {r} | {n} | {ms:.1f} | {n / ms / 1e3:.2f} |" for r, n, ms in breakwater] + [""]
     out = Path(__file__).resolve().parent / "results" / "throughput.md"

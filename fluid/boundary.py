@@ -47,16 +47,13 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, ax, az, h, g, 
     neighbours i of k, g = (0, −g) and a_k = (ax_k, az_k) the boundary particle's own
     acceleration (Adami, Hu & Adams 2012, eq. 27): the fluid's pressure interpolated to the
     wall particle plus the step that the hydrostatic and the wall's accelerating push put
-    between them. Not below zero: a wall pushes, never pulls. Unclamped (the water's
-    hydrostatic field continued into the wall above the water line, the wall pair itself
-    kept from pulling), a particle thrown off the wall in the dam break on a wall fell to
-    0.7 ρ0 at 1.25 s; earlier, the wall above a run-up read tension and drew water into
-    itself. A boundary particle with no fluid neighbour is dry: it keeps its density
-    and p_k = 0, as in ``wall_pressure``, which this replaces. Otherwise its density is
-    the one its pressure gives, ρ_k = ρ0 (1 + p_k/B)^(1/7), as Adami et al. set it:
-    continuity alone let it drift (391-1428 kg/m³ in 1.5 s of the dam break with shifting,
-    78-173,000 kg/m³ in the breakwater), and V_k = m_k/ρ_k weighs the wall in the pair
-    force, the shifting and the probes.
+    between them. Not below zero: a wall pushes, never pulls (unclamped, the wall above a
+    run-up reads tension and draws water into itself). A boundary particle with no fluid
+    neighbour is dry: it keeps its density and p_k = 0, as in ``wall_pressure``, which this
+    replaces. Otherwise its density is the one its pressure gives, ρ_k = ρ0 (1 + p_k/B)^(1/7),
+    as Adami et al. set it: continuity's density, which this pressure does not use, drifts
+    far from ρ0, and V_k = m_k/ρ_k weighs the wall in the pair force, the shifting and the
+    probes (docs/validation/fluid_defaults.md).
     Also the wall's normal toward the fluid, n_k = −Σ_j V⁰_j ∇_k W_kj / |…| over the
     boundary neighbours j with their rest volumes V⁰_j = m_j/ρ0 (away from the wall's mass;
     zero where |…| < NORMAL_MIN/h), for the wall pair's Riemann term (rates.wall_pair).

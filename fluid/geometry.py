@@ -194,10 +194,8 @@ def polygon_shell(polygon, dx, layers, origin=(0.0, 0.0)):
     inside ``polygon`` that lie within ``layers`` dx of its outline. With the water's
     lattice as ``origin`` the body's particles continue it, and a box whose faces lie on
     the lattice's cell faces has its outer particles dx/2 inside them (the convention of
-    the fixed walls). (A layout in rows that follow a curved outline was tried: the
-    water's lattice around it starts out of step with it and rings for tenths of a
-    second; a lattice out of step with the water's, half a cell off, made the buoyancy of
-    a submerged box 38 % too large half a second in.)"""
+    the fixed walls). A body lattice out of step with the water's starts the water around
+    it ringing and gives the wrong buoyancy at first (docs/validation/coupling.md)."""
     poly = np.asarray(polygon, float)
     lo, hi = poly.min(axis=0), poly.max(axis=0)
     first = np.floor((lo - np.asarray(origin)) / dx)

@@ -93,9 +93,10 @@ def wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     low-dissipation limiter β = min(3 (U_L − U_R), c0) = min(6v, c0): momentum
     −2 V_k min(6v, c0) v ∇W. The extrapolated pressure alone is a smooth mean of the water's
     and does not stop water from sinking into a floor (dam break at dx = 0.02 m: 6-7.5 dx
-    deep within 1.3 s); this term holds it within dx/2 of the face. The acoustic β = c0
-    also holds it, but damps waves: a viscous ρ c0 v on every small approach (the tests'
-    progressive wave 6 % lower, docs/fluid.md). Only the normal approach is resisted: along
+    deep within 1.3 s); this term holds it at the first wall row (the deepest particle
+    0.4-0.8 dx past the face there). The acoustic β = c0 also holds it, but damps waves: a
+    viscous ρ c0 v on every small approach (the tests' progressive wave 6 % lower,
+    docs/fluid.md). Only the normal approach is resisted: along
     the pair direction the term would act on the tangential velocity and brake the flow
     like friction."""
     s, vx, vz = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)

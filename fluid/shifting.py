@@ -12,11 +12,14 @@ over fluid and boundary neighbours (boundaries repel) and C_s the scene's
 the concentration gradient is the surface's own: there the shift keeps only its part
 along the surface. A particle counts as near the surface when its kernel sum
 Γ_i = Σ_j V_j W_ij (self included) is below 0.99, the whole layer whose kernel the
-surface cuts (with 0.9 the rows beneath were lifted into the surface layer: docs/fluid.md),
-and is not shifted at all below 0.6 (a splash or the surface row itself); the surface
-normal is −∇Γ/|∇Γ|. A shift is never
-longer than 0.1 dx. Density and velocity are not re-interpolated to the new position
-(the shifts are small and that first-order correction is left out, as in Sun et al.).
+surface cuts (a thinner layer, Γ_i < 0.9, would shift the rows beneath in full and lift
+them into the surface layer: docs/validation/stability.md), and is not shifted at all
+below 0.6 (a splash or the surface row itself); the surface normal is −∇Γ/|∇Γ|. A shift
+is never longer than 0.1 dx. Each particle's density changes by the volume the shifts
+give it, the continuity equation over the displacement (``shift_density_template``), so
+the water's volume holds; density and velocity are not re-interpolated to the new
+position (the shifts are small and that first-order correction is left out, as in Sun
+et al.).
 """
 import math
 

@@ -2,7 +2,7 @@
 tank is cases/hydrostatic_tank.toml, the others cases/stability/) run here coarse; the
 long versions run under `-m slow`. Every test asserts invariants of the physics (speeds,
 volumes, spacing, momentum, energy), not only that no exception was raised. The values
-measured are in docs/stability.md.
+measured are in docs/validation/stability.md.
 """
 import math
 from pathlib import Path
@@ -72,7 +72,7 @@ def still_tank_20s():
 def test_still_tank_does_not_pair(still_tank_20s, record_property):
     """H/dx = 12.5 (dx = 0.04 m), 20 s: the particles neither pair nor open voids where the
     kernel is full: the nearest-neighbour spacing's 1st percentile stays above 0.8 dx (0.92
-    measured; the cubic spline at h = 1.3 dx paired by 10 s, docs/stability.md) and they fill
+    measured; the cubic spline at h = 1.3 dx paired by 10 s, docs/validation/stability.md) and they fill
     the volume their densities say, median |Σ m W/ρ − 1| under 1 % (the bound the overtopping
     case holds; the lattice itself may shear: the median spacing ends 2 % under dx); in the
     surface layer (top 4 dx), where the kernel is cut, the smallest spacing stays above 0.4 dx
@@ -129,10 +129,10 @@ def test_water_pressed_on_a_wall_touches_its_face_and_the_face_probes_read_it(re
     """cases/stability/dam_break_wall.toml at dx = 0.01 m with the defaults, to 1.5 s: while the
     water is pressed on the right wall (0.5-1.5 s) the median gap between the wall's face and
     the nearest water over 0 < z < 0.1 m is at most 0.7 dx (at rest the first row stands
-    0.5 dx off a face; the paper's rule held it 1.11 dx off, docs/fluid.md); probes on the
+    0.5 dx off a face; the paper's rule holds it 1.11 dx off, docs/validation/fluid_defaults.md); probes on the
     face at z = 0.015, 0.03 and 0.08 m are wet (their wet share at least wet_min = ½,
     fluid/probes.py) in at least 95 % of the samples from the water's arrival at each to
-    1.5 s, the end of the run-up (the paper's rule, with the earlier gate: 4 % at 0.08 m); the impact peak (1 ms running mean) at 0.08 m is below
+    1.5 s, the end of the run-up; the impact peak (1 ms running mean) at 0.08 m is below
     those nearer the bed (the impact is strongest at the toe of the wall)."""
     from fluid.probes import Probe
 
@@ -174,7 +174,7 @@ def test_plunging_breaker_overtops_the_crown_wall_stably(dx, record_property):
     densities say: the median over interior particles of |Σ_j m_j W_ij / ρ_i − 1| is under
     1 % at the end (0.5 % measured at dx = 0.02 m); water went over the crown wall and lies
     in the basin behind it; the particles stay evenly spread (median nearest-neighbour
-    spacing above 0.88 dx at the end; 0.85 without shifting; docs/stability.md)."""
+    spacing above 0.88 dx at the end; 0.85 without shifting; docs/validation/stability.md)."""
     sim = case("stability/overtopping.toml", f"fluid.dx={dx}")
     P, fl = fluid_of(sim)
     volume0 = float((P.m[fl] / P.rho[fl]).sum())

@@ -151,7 +151,7 @@ def test_floating_box_keeps_its_draft(tmp_path, dx):
 def test_released_cylinder_accelerates_with_added_mass(tmp_path):
     """ρ_s = 2000 released in settled water: a₀ = g (ρ_s − ρ_w)/(ρ_s + ρ_w) = g/3 with the
     added mass, against g/2 from buoyancy alone; within 10 % at R/dx = 5 (9 % low measured,
-    docs/coupling.md). a₀ is the initial acceleration: the slope at release of a parabola
+    docs/validation/coupling.md). a₀ is the initial acceleration: the slope at release of a parabola
     fitted to w(t) over the first 30 ms. The acceleration falls as the cylinder speeds up
     (the scheme's numerical viscosity, about 0.01 m²/s at this spacing, drags it: a mean
     over 20 ms is 18 % low), so a straight-line fit would measure the drag as well."""

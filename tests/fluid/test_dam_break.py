@@ -55,7 +55,7 @@ def test_walls_keep_the_collapsing_column_out_of_the_floor():
     The wall particles the water reaches (checked every 10 steps) are no denser than its
     pressure gives, ρ0 ≤ ρ_k ≤
     ρ0 (1 + p_top/B)^(1/7) with p_top = max p_i + max ρ_i g 2h (the hydrostatic step across
-    the kernel); by continuity alone (with shifting) they had drifted to 391-1428 kg/m³."""
+    the kernel)."""
     case = "cases/dam_break.toml"
     dx = 0.02
     scene = load_scene(case, [f"fluid.dx={dx}"])

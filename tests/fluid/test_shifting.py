@@ -77,7 +77,7 @@ def test_free_surface_particles_shift_only_along_the_surface(tank):
     assert unprojected[1] > 0.1 * CAP * dx and abs(unprojected[0]) < 1e-9 * unprojected[1]
     assert np.hypot(sx[top], sz[top]).max() < 1e-9 * unprojected[1]
     # nor is the row beneath it (a thinner surface layer lifted it by the cap, and the
-    # breakwater's still-water pressure rose 11 %: docs/fluid.md)
+    # breakwater's still-water pressure rose 11 %: docs/validation/stability.md)
     second = fl & (np.abs(P.z - (P.z[fl].max() - dx)) < 0.1 * dx) & (P.x > 5 * dx) & (P.x < 0.6 - 5 * dx)
     assert second.sum() > 10 and np.abs(sz[second]).max() < 1e-9 * unprojected[1]
 
