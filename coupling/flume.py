@@ -33,8 +33,7 @@ z0 = {bed}
 z1 = {top}
 
 [wavemaker]
-H = {H}
-T = {T}
+{wave}
 depth = {d}
 x0 = 0.0
 absorption = {absorption}
@@ -50,18 +49,20 @@ D, H, T = 0.2, 0.04, 0.949
 
 
 def flume(folder, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=True, fluid=None,
-          sponge=1.0, strength=10.0, wavemaker_extra="", name="flume"):
+          sponge=1.0, strength=10.0, wavemaker_extra="", name="flume", spectrum=None):
     """Write ``folder``/``name``.toml: paddle face at x = 0, water 0..length, depth d, still
     water at z = 0, gauges {name: x}; ``end`` "wall" (reflecting) or "sponge" (a damping zone
     over the last ``sponge`` wavelengths, in front of the wall, σ_max = ``strength``);
     ``fluid``: [fluid] keys (TOML values as text) over the defaults; probes sampled 200
-    times a period. Returns the path."""
+    times a period. With ``spectrum`` ("jonswap", "pm") the paddle makes that sea with
+    Hm0 = H and Tp = T. Returns the path."""
     L = LinearWave(H, T, d).L
     zone = (f"[[sponge]]\nx0 = {length - sponge * L}\nx1 = {length}\nstrength = {strength}\n"
             if end == "sponge" else "")
     probes = "\n".join(f'[[probe]]\nname = "{g}"\nkind = "elevation"\nx = {x}\n' for g, x in gauges.items())
     settings = "\n".join(f"{k} = {v}" for k, v in (fluid or {}).items())
-    text = SCENE.format(t_end=t_end, dx=dx, d=d, fluid=settings, length=length, bed=-d, top=0.6 * d, H=H, T=T,
+    wave = f"H = {H}\nT = {T}" if spectrum is None else f'spectrum = "{spectrum}"\nHm0 = {H}\nTp = {T}'
+    text = SCENE.format(t_end=t_end, dx=dx, d=d, fluid=settings, length=length, bed=-d, top=0.6 * d, wave=wave,
                         absorption=str(absorption).lower(), wavemaker_extra=wavemaker_extra, sponge=zone,
                         gauges=probes, probe_dt=T / 200)
     path = folder / f"{name}.toml"

@@ -59,11 +59,16 @@ def _table(data, name, section, where, kind=None):
     for k in data:
         if k not in section.keys and k not in sub:
             raise SceneError(f"{where}: unknown key '{k}'" + _nearest(k, list(section.keys) + list(sub)))
+    if kind is None and section.kinds:             # a single table whose kind key has a default
+        key = section.keys[section.kind_key]
+        kind = _convert(data[section.kind_key], key, f"{where} {section.kind_key}") if section.kind_key in data \
+            else key.default
     required = section.kinds.get(kind, ())
     for k, key in section.keys.items():
         if key.kinds and kind not in key.kinds:
             if k in data:
-                raise SceneError(f"{where} {k}: does not apply to {section.kind_key} '{kind}'")
+                takes = f" ({section.kind_key} '{kind}' takes {', '.join(required)})" if required else ""
+                raise SceneError(f"{where} {k}: does not apply to {section.kind_key} '{kind}'{takes}")
             continue
         if k in data:
             out[k] = _convert(data[k], key, f"{where} {k}")

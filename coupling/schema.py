@@ -154,26 +154,54 @@ SCHEMA = {
         "x": Key(float, REQUIRED, "m", "x of the point or gauge", kinds=("pressure", "elevation")),
         "z": Key(float, REQUIRED, "m", "z of the point (pressure) or of the bed (front; default: "
                  "the bottom of the lowest water block)", kinds=("pressure", "front")),
+        "array": Key(str, "", "", "gauges that give the same name here form an array (two or more, in front of "
+                     "a structure): `sphdem summary` splits their waves into incident and reflected (Mansard & "
+                     "Funke 1980)", kinds=("elevation",)),
         "wet_min": Key(float, 0.5, "", "the point reads 0 (atmospheric) unless the water and the wall particles "
                        "it presses on cover at least this share of the kernel (1 under water, also on a wall "
                        "face or in a corner; 1/2 on the free surface); 0 reads any fluid in reach", low=0.0,
                        kinds=("pressure",)),
     }),
-    "wavemaker": Section(doc="A piston wavemaker (fluid/wavemaker.py, docs/wavemaker.md): regular waves by "
-                         "linear theory (paper eq. 23-24), with active absorption (eq. 25); absent means no "
-                         "moving boundary.", keys={
-        "H": Key(float, REQUIRED, "m", "target wave height", positive=True),
-        "T": Key(float, REQUIRED, "s", "wave period", positive=True),
+    "wavemaker": Section(doc="A piston wavemaker (fluid/wavemaker.py, fluid/sea.py, docs/wavemaker.md): regular "
+                         "waves by linear theory (paper eq. 23-24) or an irregular sea (JONSWAP or "
+                         "Pierson-Moskowitz) as a sum of linear components, with active absorption (eq. 25); "
+                         "absent means no moving boundary.",
+                         kinds={"regular": ("H", "T"), "jonswap": ("Hm0", "Tp"), "pm": ("Hm0", "Tp")},
+                         kind_key="spectrum", keys={
+        "spectrum": Key(str, "regular", "", "regular (one wave H, T), jonswap or pm (Pierson-Moskowitz: a sea "
+                        "state Hm0, Tp)", ("regular", "jonswap", "pm")),
+        "H": Key(float, REQUIRED, "m", "target wave height", positive=True, kinds=("regular",)),
+        "T": Key(float, REQUIRED, "s", "wave period", positive=True, kinds=("regular",)),
+        "Hm0": Key(float, REQUIRED, "m", "significant wave height 4√m0 of the target spectrum", positive=True,
+                   kinds=("jonswap", "pm")),
+        "Tp": Key(float, REQUIRED, "s", "peak period of the target spectrum", positive=True, kinds=("jonswap", "pm")),
+        "gamma": Key(float, 3.3, "", "JONSWAP peak enhancement factor γ (1 is Pierson-Moskowitz)", low=1.0,
+                     kinds=("jonswap",)),
+        "f_min": Key(float, 0.0, "Hz", "lowest component frequency; 0 means 0.5/Tp", low=0.0,
+                     kinds=("jonswap", "pm")),
+        "f_max": Key(float, 0.0, "Hz", "highest component frequency; 0 means 3/Tp (the band 0.5-3/Tp holds "
+                     "99 % of a JONSWAP sea's m0, 98.5 % of a Pierson-Moskowitz sea's)", low=0.0,
+                     kinds=("jonswap", "pm")),
+        "duration": Key(float, 0.0, "s", "repeat period D of the sea: its components are the multiples of 1/D "
+                        "in the band, and a record of length D holds each whole; 0 means run.t_end", low=0.0,
+                        kinds=("jonswap", "pm")),
+        "components": Key(int, 0, "", "instead of a duration: this many components, at the midpoints of equal "
+                          "bins across the band", low=0, kinds=("jonswap", "pm")),
+        "amplitudes": Key(str, "deterministic", "", "component amplitudes √(2 S Δf), or random: Rayleigh with "
+                          "that mean square", ("deterministic", "random"), kinds=("jonswap", "pm")),
+        "seed": Key(int, 0, "", "seed of the random phases (and amplitudes): the same seed, the same sea",
+                    low=0, kinds=("jonswap", "pm")),
         "depth": Key(float, REQUIRED, "m", "still-water depth at the paddle", positive=True),
         "x0": Key(float, REQUIRED, "m", "mean (and start) position of the paddle face; water lies at x > x0"),
         "swl": Key(float, 0.0, "m", "z of the still-water level (the bed is at swl − depth)"),
         "height": Key(float, 0.0, "m", "paddle height above the bed; 0 means 1.5 × depth", low=0.0),
-        "ramp": Key(float, 2.0, "periods", "duration of the half-cosine start-up ramp", low=0.0),
-        "order": Key(int, 1, "", "1: linear paddle motion; 2: Madsen's second-order motion (Stokes-2 waves)",
-                     low=1),
+        "ramp": Key(float, 2.0, "periods", "duration of the half-cosine start-up ramp (periods T, or Tp)", low=0.0),
+        "order": Key(int, 1, "", "1: linear paddle motion; 2: Madsen's second-order motion (Stokes-2 waves; "
+                     "regular waves only)", low=1),
         "absorption": Key(bool, True, "", "active absorption: U = U_target + G (η_target − η_measured) "
                           "(paper eq. 25)"),
-        "gain": Key(str, "dispersive", "", "absorption gain G: dispersive ω/(H/S), or shallow √(g/d)",
+        "gain": Key(str, "dispersive", "", "absorption gain G: dispersive ω/(H/S) (at the peak for a sea), or "
+                    "shallow √(g/d)",
                     ("dispersive", "shallow")),
         "drift_periods": Key(float, 2.0, "periods", "time constant τ of the drift correction (the paddle's "
                              "correction displacement pulled back, and slow changes of the measured level "
@@ -198,7 +226,7 @@ SCHEMA = {
     }),
 }
 
-# Sections other issues will add; a scene naming one gets a clear "not implemented" error.
+# Sections not implemented yet; a scene naming one gets a clear "not implemented" error.
 PLANNED = {}
 
 

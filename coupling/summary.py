@@ -1,14 +1,17 @@
 """The numbers of a run, read from its output file (docs/output.md): `sphdem summary OUT.h5`.
 
-At each wave gauge the zero-up-crossing wave height and period, at each pressure probe the
-largest peak, the mean and the median of the per-wave peaks, at each front probe the furthest front,
-each block's largest displacement, rotation and fluid force, and the run's steps, wall time
-and particle counts. SI units; the key of every number names its unit.
+At each wave gauge the zero-up-crossing wave height and period, and under an irregular sea
+the spectral sea state (Hm0, Tp, Tm-1,0, H1/3, Hmax; coupling/spectra.py); for each array
+of gauges the incident and reflected Hm0 and the reflection coefficient; at each pressure
+probe the largest peak, the mean and the median of the per-wave peaks (under a sea also the
+pressure exceeded by 2 % and 0.1 % of its events); at each front probe
+the furthest front; each block's largest displacement, rotation and fluid force; and the
+run's steps, wall time and particle counts. SI units; the key of every number names its unit.
 
 Waves are counted from when they are established at the instrument: in a scene with a
 wavemaker the window at x starts at t0(x) = t_ramp + (x − x_paddle)/c_g + T, the paddle's
 start-up ramp, the travel of the front of the wave train at the linear group velocity c_g
-and one period for that front to pass; without a wavemaker it starts at t = 0. ``t0``
+and one period for that front to pass (for a sea, c_g and T of its peak period Tp); without a wavemaker it starts at t = 0. ``t0``
 overrides it for every instrument.
 
     from coupling.summary import summarize
@@ -17,6 +20,7 @@ overrides it for every instrument.
 """
 import json
 import math
+import re
 import tomllib
 from pathlib import Path
 
@@ -25,6 +29,7 @@ import numpy as np
 from fluid.wavemaker import LinearWave
 
 from .scene import SceneError
+from .spectra import incident_reflected, sea_state
 from .waves import analyse
 
 KINDS = ("fluid", "wall", "piston", "body")         # /frames/*/kind 0..3
@@ -47,6 +52,12 @@ def open_output(path):
     return f
 
 
+def natural(name):
+    """A sort key that puts p2 before p10 and eta6.19 before eta6.5: the numbers in a name compared as numbers."""
+    parts = re.split(r"(\d+(?:\.\d+)?)", name)
+    return [(1, float(p), "") if k % 2 else (0, 0.0, p) for k, p in enumerate(parts)]
+
+
 def scene_of(f) -> dict:
     """The resolved scene the run was started with (root attribute ``scene``)."""
     return tomllib.loads(f.attrs["scene"])
@@ -57,9 +68,12 @@ class Windows:
 
     def __init__(self, scene, t0=None):
         self.t0, wm = t0, scene.get("wavemaker")
-        self.wave = None if wm is None else LinearWave(wm["H"], wm["T"], wm["depth"], scene["run"]["gravity"])
+        self.wave = None
+        if wm is not None:                       # the regular wave, or a sea's peak wave (Hm0, Tp)
+            H, T = (wm["H"], wm["T"]) if wm.get("spectrum", "regular") == "regular" else (wm["Hm0"], wm["Tp"])
+            self.wave = LinearWave(H, T, wm["depth"], scene["run"]["gravity"])
         self.x_paddle = None if wm is None else wm["x0"]
-        self.ramp = 0.0 if wm is None else wm["ramp"] * wm["T"]
+        self.ramp = 0.0 if wm is None else wm["ramp"] * self.wave.T
 
     @property
     def period(self):
@@ -88,7 +102,18 @@ def per_wave_peaks(t, p, period, t0):
     return np.array([p[(t >= a) & (t < a + period)].max() for a in starts])
 
 
-def _pressure(g, windows, filter_s):
+def event_peaks(p, dt, period):
+    """The peaks of the pressure events in a series: local maxima above zero at least half a
+    period apart (scipy.signal.find_peaks), one per wave that reaches the point."""
+    from scipy.signal import find_peaks
+
+    idx, _ = find_peaks(p, height=1e-9, distance=max(1, int(0.5 * period / dt)))
+    return p[idx]
+
+
+def _pressure(g, windows, filter_s, sea):
+    """A pressure probe's numbers; under a sea (``sea``) also the exceedance of its event
+    peaks: p2 and p0.1, exceeded by 2 % and 0.1 % of the events."""
     t, p = g["t"][:], g["value"][:]
     dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
     samples = max(1, round(filter_s / dt)) if dt > 0 else 1
@@ -96,19 +121,55 @@ def _pressure(g, windows, filter_s):
     t0 = windows.start(float(g.attrs["x"]))
     late = t >= t0
     peaks = per_wave_peaks(t, p, windows.period, t0) if windows.period else np.empty(0)
-    return {"x_m": float(g.attrs["x"]), "z_m": float(g.attrs["z"]), "t0_s": t0,
-            "peak_Pa": float(p[late].max()) if late.any() else math.nan,
-            "mean_Pa": float(p[late].mean()) if late.any() else math.nan,
-            "median_wave_peak_Pa": float(np.median(peaks)) if peaks.size else math.nan,
-            "waves": int(peaks.size)}
+    out = {"x_m": float(g.attrs["x"]), "z_m": float(g.attrs["z"]), "t0_s": t0,
+           "peak_Pa": float(p[late].max()) if late.any() else math.nan,
+           "mean_Pa": float(p[late].mean()) if late.any() else math.nan,
+           "median_wave_peak_Pa": float(np.median(peaks)) if peaks.size else math.nan,
+           "waves": int(peaks.size)}
+    if sea:
+        events = event_peaks(p[late], dt, windows.period) if late.sum() > 2 else np.empty(0)
+        out.update(events=int(events.size),
+                   p2_Pa=float(np.quantile(events, 0.98)) if events.size else math.nan,
+                   p01_Pa=float(np.quantile(events, 0.999)) if events.size else math.nan)
+    return out
 
 
-def _gauge(g, windows, swl):
+def _gauge(g, windows, swl, sea):
+    """A gauge's zero-crossing numbers, and with ``sea`` its spectral sea state."""
     t, eta = g["t"][:], g["value"][:] - swl
     t0 = windows.start(float(g.attrs["x"]))
     s = analyse(t, eta, t0)
-    return {"x_m": float(g.attrs["x"]), "t0_s": t0, "H_m": s.H, "T_s": s.T, "waves": s.waves,
-            "eta_max_m": s.eta_max, "eta_min_m": s.eta_min, "mean_m": s.mean}
+    out = {"x_m": float(g.attrs["x"]), "t0_s": t0, "H_m": s.H, "T_s": s.T, "waves": s.waves,
+           "eta_max_m": s.eta_max, "eta_min_m": s.eta_min, "mean_m": s.mean}
+    if not sea:
+        return out
+    try:
+        sea = sea_state(t, eta, t0)
+        out.update(Hm0_m=sea.Hm0, Tp_s=sea.Tp, Tm10_s=sea.Tm10, H13_m=sea.H13, Hmax_m=sea.Hmax)
+    except ValueError:                                  # too few samples in the window
+        out.update(Hm0_m=math.nan, Tp_s=math.nan, Tm10_s=math.nan, H13_m=math.nan, Hmax_m=math.nan)
+    return out
+
+
+def _arrays(f, scene, windows, swl):
+    """Incident and reflected waves of each gauge array (probes sharing an ``array`` name)."""
+    arrays = {}
+    for p in scene["probe"]:
+        if p["kind"] == "elevation" and p.get("array"):
+            arrays.setdefault(p["array"], []).append(p)
+    out = {}
+    for name, gauges in arrays.items():
+        x = [p["x"] for p in gauges]
+        t0 = max(windows.start(xi) for xi in x)
+        series = [(f[f"probes/{p['name']}/t"][:], f[f"probes/{p['name']}/value"][:] - swl) for p in gauges]
+        row = {"gauges": ",".join(p["name"] for p in gauges), "t0_s": t0}
+        try:
+            r = incident_reflected(series, x, scene["wavemaker"]["depth"], t0, g=scene["run"]["gravity"])
+            row.update(Hm0_incident_m=r.Hm0_incident, Hm0_reflected_m=r.Hm0_reflected, Kr=r.Kr)
+        except ValueError:
+            row.update(Hm0_incident_m=math.nan, Hm0_reflected_m=math.nan, Kr=math.nan)
+        out[name] = row
+    return out
 
 
 def _front(g):
@@ -152,18 +213,22 @@ def summarize(path, t0=None, filter_s=0.0) -> dict:
                 run["particle_steps_per_s"] = run["fluid_particles"] * run["steps"] / run["wall_s"]
         out = {"file": str(path), "run": run, "windows": {"period_s": windows.period, "filter_s": filter_s},
                "gauges": {}, "pressures": {}, "fronts": {}, "bodies": {}}
-        swl = scene["wavemaker"]["swl"] if scene.get("wavemaker") else 0.0
-        for name, g in f.get("probes", {}).items():
+        wm = scene.get("wavemaker")
+        swl = wm["swl"] if wm else 0.0
+        sea = bool(wm) and wm.get("spectrum", "regular") != "regular"
+        for name, g in sorted(f.get("probes", {}).items(), key=lambda item: natural(item[0])):
             kind = g.attrs["kind"]
             if kind == "elevation":
-                out["gauges"][name] = _gauge(g, windows, swl)
+                out["gauges"][name] = _gauge(g, windows, swl, sea)
             elif kind == "pressure":
-                out["pressures"][name] = _pressure(g, windows, filter_s)
+                out["pressures"][name] = _pressure(g, windows, filter_s, sea)
             else:
                 out["fronts"][name] = _front(g)
-        for name, b in f.get("bodies", {}).items():
+        for name, b in sorted(f.get("bodies", {}).items(), key=lambda item: natural(item[0])):
             if b["t"].size:
                 out["bodies"][name] = _body(b, windows)
+        if scene.get("wavemaker"):
+            out["arrays"] = _arrays(f, scene, windows, swl)
     return out
 
 
@@ -172,8 +237,8 @@ def flat(summary) -> dict:
     row = {"file": summary["file"]}
     for group in ("run", "windows"):
         row.update({f"{group}.{k}": v for k, v in summary[group].items()})
-    for group in ("gauges", "pressures", "fronts", "bodies"):
-        for name, values in summary[group].items():
+    for group in ("gauges", "pressures", "fronts", "bodies", "arrays"):
+        for name, values in summary.get(group, {}).items():
             row.update({f"{group}.{name}.{k}": v for k, v in values.items()})
     return row
 
@@ -198,14 +263,21 @@ def to_text(summary) -> str:
     if summary["gauges"]:
         lines.append("wave gauges (zero up-crossing, from t0):")
         for n, g in summary["gauges"].items():
+            spectral = (f"  Hm0 = {g['Hm0_m']:.4f} m  Tp = {g['Tp_s']:.3f} s  Tm-1,0 = {g['Tm10_s']:.3f} s  "
+                        f"H1/3 = {g['H13_m']:.4f} m  Hmax = {g['Hmax_m']:.4f} m" if "Hm0_m" in g else "")
             lines.append(f"  {n:>10s}  x = {g['x_m']:7.3f} m  t0 = {g['t0_s']:6.2f} s  H = {g['H_m']:.4f} m  "
-                         f"T = {g['T_s']:.3f} s  ({g['waves']} waves)")
+                         f"T = {g['T_s']:.3f} s  ({g['waves']} waves){spectral}")
+    for n, a in summary.get("arrays", {}).items():
+        lines.append(f"gauge array {n} ({a['gauges']}, from t = {a['t0_s']:.2f} s): incident Hm0 = "
+                     f"{a['Hm0_incident_m']:.4f} m, reflected {a['Hm0_reflected_m']:.4f} m, Kr = {a['Kr']:.3f}")
     if summary["pressures"]:
         how = f", after a {1e3 * w['filter_s']:g} ms running mean" if w["filter_s"] else ""
         lines.append(f"pressure probes (from t0{how}):")
         for n, p in summary["pressures"].items():
+            sea = (f"  p2% = {p['p2_Pa'] / 1e3:7.3f} kPa  p0.1% = {p['p01_Pa'] / 1e3:7.3f} kPa ({p['events']} events)"
+                   if "events" in p else "")
             lines.append(f"  {n:>10s}  x = {p['x_m']:7.3f} m  z = {p['z_m']:7.3f} m  peak = {p['peak_Pa'] / 1e3:7.3f} kPa"
-                         f"  median per-wave peak = {p['median_wave_peak_Pa'] / 1e3:7.3f} kPa  ({p['waves']} waves)")
+                         f"  median per-wave peak = {p['median_wave_peak_Pa'] / 1e3:7.3f} kPa  ({p['waves']} waves){sea}")
     for n, fr in summary["fronts"].items():
         lines.append(f"front {n}: furthest x = {fr['furthest_m']:.4f} m, final {fr['final_m']:.4f} m")
     if summary["bodies"]:

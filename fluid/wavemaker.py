@@ -116,18 +116,23 @@ class Piston:
     Stokes-2 target surface). ``gauge_offset`` is the distance of the absorption gauge in
     front of the face (0: 2h). Call ``attach(solver)`` once the solver is built: the gauge
     reads the solver's particles through its neighbour search.
+
+    With ``sea`` (fluid/sea.Sea) the paddle makes that irregular sea instead, H and T
+    being its Hm0 and Tp: the ramp lasts ``ramp_periods`` Tp, and the absorption's gain and
+    filters are those of the peak frequency (exact there, approximate away from it).
     """
 
     kind = PISTON
     STATE = ("t_a", "t_b", "xc", "uc", "e_lp", "e_f", "started", "eta_m", "eta_t", "x", "u")
 
     def __init__(self, *, H, T, depth, x0, swl=0.0, height=0.0, ramp_periods=2.0, absorption=True,
-                 gain="dispersive", order=1, drift_periods=2.0, gauge_offset=0.0, g=9.81):
+                 gain="dispersive", order=1, drift_periods=2.0, gauge_offset=0.0, g=9.81, sea=None):
         if gain not in ("dispersive", "shallow"):
             raise ValueError(f"Piston: gain must be 'dispersive' or 'shallow', got {gain!r}")
-        if order not in (1, 2):
-            raise ValueError(f"Piston: order must be 1 or 2, got {order!r}")
-        self.wave = LinearWave(H, T, depth, g)
+        if order not in (1, 2) or (sea is not None and order != 1):
+            raise ValueError(f"Piston: order must be 1 or 2 (1 for an irregular sea), got {order!r}")
+        self.wave = LinearWave(H, T, depth, g)        # with a sea: its peak wave (Hm0, Tp)
+        self.sea = sea
         self.x0, self.swl, self.depth = x0, swl, depth
         self.bed = swl - depth
         self.height = height if height > 0 else 1.5 * depth
@@ -159,7 +164,8 @@ class Piston:
         the top; returns (x, z, xr, zr) with xr the offset from the face and zr = z. The plate
         reaches into the floor (like a paddle in a slot), so that water squeezed into the
         bottom corner meets the paddle's own particles rather than a gap above the floor's
-        (with the plate standing on the bed, particles leaked under it at β_min ≤ 0.05)."""
+        (a plate standing on the bed lets particles leak under it at low dissipation:
+        docs/validation/wave_flume.md)."""
         nz = max(1, int(round(self.height / dx)))
         xr = -(np.arange(layers) + 0.5) * dx
         zr = self.bed + (np.arange(-layers, nz) + 0.5) * dx
@@ -201,6 +207,9 @@ class Piston:
         """(X, U) of the generating motion: r (S/2) sin ωt [+ r² x2 sin 2ωt] and its derivative."""
         wv = self.wave
         r, dr = ramp(t, self.t_ramp)
+        if self.sea is not None:
+            X, U = self.sea.motion(t)
+            return r * X, r * U + dr * X
         s, c = math.sin(wv.omega * t), math.cos(wv.omega * t)
         half = 0.5 * wv.stroke
         X = r * half * s
@@ -216,6 +225,8 @@ class Piston:
         [+ r² a2 cos 2(ωt − k·distance)]."""
         wv = self.wave
         r, _ = ramp(t, self.t_ramp)
+        if self.sea is not None:
+            return r * self.sea.elevation(t, distance)
         theta = wv.omega * t - wv.k * distance
         eta = r * 0.5 * wv.H * math.cos(theta)
         if self.order == 2:

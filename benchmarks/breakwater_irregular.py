@@ -1,0 +1,129 @@
+"""The breakwater under a JONSWAP sea: cases/breakwater_irregular.toml (Hm0 = 0.14 m,
+Tp = 1.2 s, 400 s), then docs/validation/breakwater_irregular.md: the incident and reflected
+spectra at the toe (Mansard & Funke, the gauge array "toe") beside the target, the incident
+Hm0 and the reflection coefficient, the sea state at each gauge, the crown-wall pressures'
+exceedance (p2%, p0.1% of the impact events) and each block's displacement over the storm.
+
+    python benchmarks/breakwater_irregular.py --threads 1          # the case as it stands
+    python benchmarks/breakwater_irregular.py --set fluid.dx=0.02 --set run.t_end=60   # a coarse look
+    python benchmarks/breakwater_irregular.py --report OUT.h5      # reports on an existing run
+"""
+import argparse
+import datetime
+import os
+import platform
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from coupling.spectra import incident_reflected  # noqa: E402
+from coupling.summary import summarize  # noqa: E402
+from fluid.sea import Sea, spectrum  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = ROOT / "cases" / "breakwater_irregular.toml"
+OUT = ROOT / "docs" / "validation"
+CROWN = ("p8", "p9", "p10")
+
+
+def report(h5, threads=None, t0=None):
+    """Write docs/validation/breakwater_irregular.md and its figure from the output ``h5``;
+    ``t0``: start every window there (default: when the sea is established at each probe)."""
+    s = summarize(h5, t0)
+    with h5py.File(h5) as f:
+        scene = tomllib.loads(f.attrs["scene"])
+        wm, run = scene["wavemaker"], s["run"]
+        toe = s["arrays"]["toe"]
+        names = toe["gauges"].split(",")
+        x = [s["gauges"][n]["x_m"] for n in names]
+        series = [(f[f"probes/{n}/t"][:], f[f"probes/{n}/value"][:]) for n in names]
+        r = incident_reflected(series, x, wm["depth"], toe["t0_s"], g=scene["run"]["gravity"])
+    sea = Sea(Hm0=wm["Hm0"], Tp=wm["Tp"], depth=wm["depth"], kind=wm["spectrum"], gamma=wm.get("gamma") or 1.0,
+              f_min=wm["f_min"], f_max=wm["f_max"], components=wm["components"],
+              duration=wm["duration"] or scene["run"]["t_end"])
+    fig, ax = plt.subplots(figsize=(8, 4))
+    f = np.linspace(0.2, 3.0, 600)
+    ax.plot(f, spectrum(f, wm["Hm0"], wm["Tp"], wm["spectrum"], wm.get("gamma") or 1.0), "k", lw=1.5, label="target")
+    smooth = max(1, r.f.size // 60)
+    kernel = np.ones(smooth) / smooth
+    ax.plot(r.f, np.convolve(r.S_incident, kernel, "same"), lw=1, label="incident (measured)")
+    ax.plot(r.f, np.convolve(r.S_reflected, kernel, "same"), lw=1, label="reflected (measured)")
+    ax.set_xlabel("f (Hz)")
+    ax.set_ylabel("S (m²/Hz)")
+    ax.set_title(f"toe array {toe['gauges']}, from t = {toe['t0_s']:.1f} s", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(OUT / "breakwater_irregular_spectra.png", dpi=90)
+    plt.close(fig)
+    lines = ["# Breakwater under a JONSWAP sea", "",
+             f"`benchmarks/breakwater_irregular.py`, {datetime.date.today()}, {platform.node()} ({os.cpu_count()} "
+             f"cores). Case `cases/breakwater_irregular.toml` as run: dx = {scene['fluid']['dx']:g} m, "
+             f"simulated to t = {run['t_s']:.1f} s in {run['steps']} steps, {run['wall_s'] / 60:.1f} min of wall "
+             f"time ({threads or 'unrecorded'} numba thread(s)), {run.get('fluid_particles', '?')} fluid particles. "
+             f"Target: {wm['spectrum']} Hm0 = {wm['Hm0']:g} m, Tp = {wm['Tp']:g} s, {sea.f.size} components over "
+             f"{sea.f_min:.3g}-{sea.f_max:.3g} Hz holding {sea.band_share:.1%} of the target's m0.", ""]
+    if run["t_s"] < scene["run"]["t_end"] - 1e-6 or run["t_s"] < 100 * wm["Tp"]:
+        lines += [f"This run covers {run['t_s'] / wm['Tp']:.0f} peak periods, not the storm of a few hundred waves "
+                  "the case is for: its statistics are a first look.", ""]
+    lines += ["## Incident and reflected waves at the toe", "", "![spectra](breakwater_irregular_spectra.png)", "",
+              f"Incident Hm0 = {toe['Hm0_incident_m']:.4f} m ({toe['Hm0_incident_m'] / wm['Hm0'] - 1:+.1%} of the "
+              f"target), reflected {toe['Hm0_reflected_m']:.4f} m: reflection coefficient Kr = {toe['Kr']:.3f}.", "",
+              "| gauge | x (m) | from t (s) | Hm0 (m) | Tp (s) | Tm-1,0 (s) | H1/3 (m) | Hmax (m) | waves |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for n, g in s["gauges"].items():
+        lines.append(f"| {n} | {g['x_m']:.2f} | {g['t0_s']:.1f} | {g['Hm0_m']:.4f} | {g['Tp_s']:.3f} | "
+                     f"{g['Tm10_s']:.3f} | {g['H13_m']:.4f} | {g['Hmax_m']:.4f} | {g['waves']} |")
+    lines += ["", "## Crown-wall pressures", "",
+              "Events: the pressure's local maxima above zero at least Tp/2 apart; p2% and p0.1% are exceeded by "
+              "2 % and 0.1 % of them.", "",
+              "| point | z (m) | events | p2% (kPa) | p0.1% (kPa) | largest (kPa) |", "|---|---|---|---|---|---|"]
+    for n in CROWN:
+        p = s["pressures"][n]
+        lines.append(f"| {n} | {p['z_m']:.2f} | {p['events']} | {p['p2_Pa'] / 1e3:.2f} | {p['p01_Pa'] / 1e3:.2f} | "
+                     f"{p['peak_Pa'] / 1e3:.2f} |")
+    lines += ["", "## Blocks over the storm", "",
+              "| block | largest displacement (mm) | final displacement (mm) | largest rotation (deg) | "
+              "largest fluid force (N/m) |", "|---|---|---|---|---|"]
+    with h5py.File(h5) as f:
+        for n, b in s["bodies"].items():
+            x0, z0 = f[f"bodies/{n}/x"][0], f[f"bodies/{n}/z"][0]
+            final = np.hypot(b["final_x_m"] - x0, b["final_z_m"] - z0)
+            lines.append(f"| {n} | {1e3 * b['displacement_m']:.2f} | {1e3 * final:.2f} | {b['rotation_deg']:.2f} | "
+                         f"{b['fluid_force_N_per_m']:.1f} |")
+    (OUT / "breakwater_irregular.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--report", help="report on an existing output instead of running")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("-o", "--output", default=str(ROOT / "breakwater_irregular.h5"))
+    ap.add_argument("--from", dest="t0", type=float, help="with --report: start every window at T0 (s)")
+    ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); "
+                    "with --report, what the run used (the file does not record it)")
+    args = ap.parse_args()
+    if args.report:
+        return report(args.report, args.threads or None, args.t0)
+    cmd = [sys.executable, "-m", "coupling.cli", "run", str(CASE), "-o", args.output, "-q"]
+    if args.threads:
+        cmd += ["--threads", str(args.threads)]
+    for s in args.set:
+        cmd += ["--set", s]
+    rc = subprocess.call(cmd)
+    if rc:
+        sys.exit(rc)
+    report(args.output, args.threads or os.cpu_count())
+
+
+if __name__ == "__main__":
+    main()
