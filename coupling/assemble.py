@@ -2,6 +2,7 @@
 import math
 from collections import namedtuple
 
+from . import placement
 from .scene import SceneError
 
 Block = namedtuple("Block", "name shape density pose velocity fixed release where")
@@ -64,9 +65,10 @@ def _blocks(scene, path, walls):
     return blocks
 
 
-def build_fluid(scene, path="<scene>", moving=()):
+def build_fluid(scene, path="<scene>", moving=(), bodies=()):
     """The FluidSolver and its probes for a scene with [fluid]; ``moving`` are the moving
-    boundaries (the coupler's blocks)."""
+    boundaries (the coupler's blocks), ``bodies`` the blocks' entries (Block) for the
+    placement checks."""
     from fluid.config import FluidConfig
     from fluid.particles import FLUID
     from fluid.solver import FluidSolver
@@ -78,10 +80,16 @@ def build_fluid(scene, path="<scene>", moving=()):
         config = FluidConfig.from_scene(f, run)
     except ValueError as err:
         raise SceneError(f"{path}: [fluid] {err}") from None
+    placement.check_memory(blocks, walls, config, path)
+    placement.check_bodies(walls, bodies)
+    placement.check_probes(scene, path, walls, bodies)
     pistons, zones = _wave_parts(scene, path, blocks)
+    for piston in pistons:
+        placement.check_paddle(piston, walls, config.dx, config.wall_layers, f"{path}: [wavemaker]")
     solver = FluidSolver(config, blocks=blocks, walls=walls, moving=list(moving) + pistons, damping=zones)
     for piston in pistons:
         piston.attach(solver)
+    placement.check_sponges(scene, path, solver)
     for n, block in enumerate(blocks):
         if not ((solver.particles.x > block.x0) & (solver.particles.x < block.x1) &
                 (solver.particles.z > block.z0) & (solver.particles.z < block.z1) &
@@ -299,6 +307,8 @@ def build_solids(scene, path, entries):
                 world.add_block(e.name, e.shape, e.density, e.pose, e.velocity)
             except ValueError as err:
                 raise SceneError(f"{e.where}: {err}") from None
+        if "fluid" not in scene:              # a coupled scene checks them with its fluid
+            placement.check_bodies(_walls(scene, path), entries)
     except SceneError:
         world.close()
         raise

@@ -55,7 +55,7 @@ class Simulation:
         self.coupler = Coupler(self.solids, [b.name for b in blocks], [b.shape.outline for b in blocks],
                                [b.pose for b in blocks], [b.fixed for b in blocks], [b.release for b in blocks],
                                lattice=(first["x0"], first["z0"]))
-        self.fluid, self.probes = build_fluid(scene, path, moving=self.coupler.entries)
+        self.fluid, self.probes = build_fluid(scene, path, moving=self.coupler.entries, bodies=blocks)
         self.coupler.attach(self.fluid)
         self.domain = self.fluid.domain
 

@@ -16,8 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fluid.wavemaker import wave_number
-
 from .waves import window, zero_crossing_waves
 
 
@@ -110,6 +108,8 @@ def incident_reflected(series, x, depth, t0=None, t1=None, band=None, g=9.81) ->
     shorter one mixes neighbouring components in each frequency and leaves a scatter of a
     few per cent in Kr (0.378-0.413 for Kr = 0.4 over eight seeds, 5/6 of the repeat
     period, 150 components)."""
+    from fluid.wavemaker import wave_number
+
     if len(series) < 2 or len(series) != len(x):
         raise ValueError("incident_reflected: need the series of two or more gauges and their positions")
     grids = [uniform(t, eta, t0, t1) for t, eta in series]

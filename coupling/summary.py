@@ -26,8 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from fluid.wavemaker import LinearWave
-
 from .scene import SceneError
 from .spectra import incident_reflected, sea_state
 from .waves import analyse
@@ -70,6 +68,8 @@ class Windows:
         self.t0, wm = t0, scene.get("wavemaker")
         self.wave = None
         if wm is not None:                       # the regular wave, or a sea's peak wave (Hm0, Tp)
+            from fluid.wavemaker import LinearWave
+
             H, T = (wm["H"], wm["T"]) if wm.get("spectrum", "regular") == "regular" else (wm["Hm0"], wm["Tp"])
             self.wave = LinearWave(H, T, wm["depth"], scene["run"]["gravity"])
         self.x_paddle = None if wm is None else wm["x0"]

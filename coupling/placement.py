@@ -1,0 +1,160 @@
+"""Checks of where a scene puts things, made before anything is allocated or stepped: blocks
+inside a wall's solid or outside the walls, pressure probes inside a solid or a block,
+damping zones over no water, a paddle whose stroke runs into the wall behind it, and a
+scene too large for this machine's memory. Each raises SceneError naming what and where."""
+import math
+import os
+
+import numpy as np
+
+from .scene import SceneError
+
+# numpy memory per particle of the fluid solver at the default support (h = 2 dx): measured
+# 2.2 kB with tracemalloc on a tank of 33,682 particles, of which 4 bytes per slot of the
+# neighbour table; the rest scales with the particle count alone.
+BYTES_PER_PARTICLE = 1600
+BYTES_PER_NEIGHBOUR = 4
+
+
+def _rotate(points, theta):
+    c, s = math.cos(theta), math.sin(theta)
+    return points @ np.array([[c, s], [-s, c]])
+
+
+def _inside(walls, x, z):
+    """Index of the first wall whose solid holds any of the points (x, z), else None."""
+    for n, w in enumerate(walls):
+        if np.any(w.contains(np.asarray(x, float), np.asarray(z, float))):
+            return n
+    return None
+
+
+def check_bodies(walls, entries):
+    """No block with a sphere centre inside a [[wall]]'s solid, and none outside the walls'
+    extent (left of the leftmost, right of the rightmost, below the lowest). Run after the
+    DEM's own start check, which names a block that overlaps a wall's face and by how much."""
+    if not walls:
+        return
+    bounds = np.array([w.bounds() for w in walls])
+    xmin, xmax, zmin = bounds[:, 0].min(), bounds[:, 1].max(), bounds[:, 2].min()
+    for e in entries:
+        x, z, theta = e.pose
+        if x < xmin or x > xmax or z < zmin:
+            raise SceneError(f"{e.where}: '{e.name}' placed outside the walls (centre of mass at x = {x:g}, "
+                             f"z = {z:g} m; the walls span x {xmin:g}..{xmax:g} m, z from {zmin:g} m)")
+        centres = np.array([x, z]) + _rotate(e.shape.centres, theta)
+        k = _inside(walls, centres[:, 0], centres[:, 1])
+        if k is not None:
+            raise SceneError(f"{e.where}: '{e.name}' placed inside the solid of [[wall]] #{k + 1} (centre of mass "
+                             f"at x = {x:g}, z = {z:g} m): move it into the open")
+
+
+def _polygon_holds(outline, x, z):
+    """Even-odd rule: is (x, z) inside the closed polygon ``outline``?"""
+    inside = False
+    for (x1, z1), (x2, z2) in zip(outline, np.roll(outline, -1, axis=0)):
+        if (z1 > z) != (z2 > z) and x < x1 + (z - z1) * (x2 - x1) / (z2 - z1):
+            inside = not inside
+    return inside
+
+
+def _around(x, z, radius):
+    """The point and eight points on a circle of ``radius`` about it."""
+    a = np.linspace(0.0, 2 * math.pi, 8, endpoint=False)
+    return np.append(x + radius * np.cos(a), x), np.append(z + radius * np.sin(a), z)
+
+
+def check_probes(scene, path, walls, entries):
+    """No pressure probe deeper than dx/2 inside a [[wall]]'s solid or a block at the start:
+    one on or near a face reads the water that touches it, as a pressure cell there does."""
+    dx = scene["fluid"]["dx"]
+    for n, p in enumerate(scene["probe"]):
+        if p["kind"] != "pressure":
+            continue
+        where = f"{path}: [[probe]] #{n + 1} ('{p['name']}')"
+        xs, zs = _around(p["x"], p["z"], 0.5 * dx)
+        for k, w in enumerate(walls):
+            if np.all(w.contains(xs, zs)):
+                raise SceneError(f"{where}: the point (x = {p['x']:g}, z = {p['z']:g} m) lies inside the solid of "
+                                 f"[[wall]] #{k + 1}: put it on the face, where a pressure cell sits")
+        for e in entries:
+            x, z, theta = e.pose
+            local = _rotate(np.column_stack([xs - x, zs - z]), -theta)
+            if all(_polygon_holds(e.shape.outline, *q) for q in local):
+                raise SceneError(f"{where}: the point (x = {p['x']:g}, z = {p['z']:g} m) lies inside block "
+                                 f"'{e.name}' at the start: put it on the block's face or in the water")
+
+
+def check_sponges(scene, path, solver):
+    """Every damping zone reaches water: some fluid particle lies where its σ > 0."""
+    from fluid.particles import FLUID
+
+    x = solver.particles.x[solver.particles.kind == FLUID]
+    for n, z in enumerate(scene["sponge"]):
+        toward = 1.0 if z["x1"] > z["x0"] else -1.0
+        if not np.any(toward * (x - z["x0"]) > 0):
+            raise SceneError(f"{path}: [[sponge]] #{n + 1}: the zone from x0 = {z['x0']:g} m toward x1 = "
+                             f"{z['x1']:g} m holds no water (inside a structure, or beyond the flume's end): move it "
+                             "over the water it should calm")
+
+
+def check_paddle(piston, walls, dx, layers, where):
+    """The back of the paddle's plate (``layers`` rows behind its face) at the largest
+    backward excursion of the target motion stays clear of every [[wall]] behind it: over
+    the ramp and two periods of a regular wave, over the ramp and one repeat period of a
+    sea (however long the run: a longer run of the same scene must fit too)."""
+    shortest = 1 / piston.sea.f_max if piston.sea is not None else piston.wave.T
+    span = piston.t_ramp + (2 * piston.wave.T if piston.sea is None else 1 / piston.sea.df)
+    t = np.arange(0.0, span, shortest / 40)
+    back = max(0.0, -min(piston.target_motion(ti)[0] for ti in t)) if t.size else 0.0
+    x_back = piston.x0 - back - layers * dx
+    z = np.linspace(piston.bed, piston.top, max(2, int((piston.top - piston.bed) / dx) + 1))
+    k = _inside(walls, np.full(z.size, x_back), z)
+    if k is not None:
+        raise SceneError(f"{where} x0: the paddle moves up to {back:.3g} m back from x0 = {piston.x0:g} m and its "
+                         f"plate is {layers} rows ({layers * dx:.3g} m) thick, so it reaches x = {x_back:.4g} m, "
+                         f"inside [[wall]] #{k + 1}: leave at least {back + layers * dx:.3g} m between the face and "
+                         "the wall behind it")
+
+
+def _available_memory():
+    """Bytes of memory available to a new allocation (Linux MemAvailable, else physical memory)."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError):
+        return None
+
+
+def estimate_particles(blocks, walls, dx, layers):
+    """About how many particles a scene lays: its water blocks' cells and ``layers`` rows
+    along every wall's faces (an upper bound for the water: what walls hold is counted)."""
+    water = sum((b.x1 - b.x0) * (b.z1 - b.z0) for b in blocks) / dx ** 2
+    faces = 0.0
+    for w in walls:
+        if hasattr(w, "points"):
+            faces += float(np.sum(np.linalg.norm(np.diff(w.points, axis=0), axis=1)))
+        else:
+            x0, x1, z0, z1 = w.bounds()
+            faces += 2 * (x1 - x0) + 2 * (z1 - z0)
+    return int(water + faces * layers / dx)
+
+
+def check_memory(blocks, walls, config, path):
+    """Refuse a scene whose particles would not fit in this machine's available memory."""
+    from fluid.neighbours import table_width
+
+    n = estimate_particles(blocks, walls, config.dx, config.wall_layers)
+    radius = 2 * config.h_factor * (1 + config.skin)
+    need = n * (BYTES_PER_PARTICLE + BYTES_PER_NEIGHBOUR * table_width(radius))
+    have = _available_memory()
+    if have is not None and need > have:
+        raise SceneError(f"{path}: [fluid] dx = {config.dx:g} m lays about {n:.3g} particles, which need about "
+                         f"{need / 2 ** 30:.3g} GiB of memory; this machine has {have / 2 ** 30:.3g} GiB available: "
+                         "coarsen dx (memory falls as dx²) or shorten the flume")
