@@ -20,12 +20,18 @@ from .waves import window, zero_crossing_waves
 
 
 def uniform(t, eta, t0=None, t1=None):
-    """The window's samples on a uniform grid of the median sample interval (dry samples,
-    NaN, bridged linearly): (dt, η)."""
+    """The window's samples on a uniform grid of about the median sample interval (dry
+    samples, NaN, bridged linearly): (dt, η). With both t0 and t1 the grid spans exactly
+    [t0, t1) in n steps, so that a record of a sea's repeat period puts its components on
+    the Fourier frequencies k/(t1 − t0) whatever the times the probe was sampled at."""
     t, eta = window(t, eta, t0, t1)
     if t.size < 8:
         raise ValueError(f"spectra: need at least 8 samples in the window, got {t.size}")
     dt = float(np.median(np.diff(t)))
+    if t0 is not None and t1 is not None:
+        n = max(8, round((t1 - t0) / dt))
+        grid = t0 + (t1 - t0) * np.arange(n) / n
+        return (t1 - t0) / n, np.interp(grid, t, eta)
     grid = np.arange(t[0], t[-1] + 0.5 * dt, dt)
     return dt, np.interp(grid, t, eta)
 

@@ -5,10 +5,15 @@ largest stroke: tests/test_stability.py). Active absorption: tests/fluid/test_ab
 """
 import pytest
 
+import numpy as np
+
 from coupling.flume import D, H, T, flume
 from coupling.plot import plot
+from coupling.spectra import sea_state
 from coupling.summary import summarize
 from coupling.waves import analyse, harmonics, node_position
+from fluid.sea import Sea
+from fluid.wavemaker import LinearWave
 
 from .flumes import DX, L, RETURN, WAVE, check_paddle, run_flume
 
@@ -97,4 +102,34 @@ def test_standing_wave_on_two_and_a_half_wavelengths(tmp_path):
             assert s.range == pytest.approx(2 * H, rel=0.15), (name, s.range / H)
         else:
             assert s.range < 0.35 * H, (name, s.range / H)
+    check_paddle(gap, dx)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="an irregular sea loses more than a regular wave at this spacing: measured "
+                   "at dx = 0.01 m Hm0 0.917 of the target one wavelength out and 0.82 of the energy at 1.1-1.25 fp "
+                   "(docs/validation/wave_flume.md)")
+def test_a_jonswap_sea_one_wavelength_from_the_paddle(tmp_path):
+    """A JONSWAP sea (Hm0 = 0.04 m, Tp = 1.0 s, γ = 3.3, in d = 0.2 m) from the absorbing
+    paddle into a flume ending in a damping zone, at dx = 0.01 m (Hm0/dx = 4, d/dx = 20); its
+    components are the multiples of 1/8 Hz over 0.5-3 fp, so one record of 8 s from when the
+    sea is established at the gauge (ramp, travel at the peak's c_g and one Tp) holds each
+    whole. One wavelength of the peak from the paddle: Hm0 and Tp within 5 % of the target,
+    and in each band 0.8-0.95, 0.95-1.1, 1.1-1.25 fp the energy within 15 % of the target's."""
+    hm0, tp, record = 0.04, 1.0, 8.0
+    peak = LinearWave(hm0, tp, D)
+    t0 = 2 * tp + peak.L / peak.cg + tp
+    path = flume(tmp_path, d=D, H=hm0, T=tp, dx=0.01, length=2.75 * peak.L, t_end=t0 + record,
+                 gauges={"g1": peak.L}, end="sponge", sponge=1.5, spectrum="jonswap",
+                 wavemaker_extra=f"duration = {record}")
+    series, _, gap, _, dx = run_flume(path)
+    s = sea_state(*series["g1"], t0, t0 + record, segments=1, window_name="boxcar")
+    assert s.Hm0 == pytest.approx(hm0, rel=0.05), s.Hm0 / hm0
+    assert s.Tp == pytest.approx(tp, rel=0.05), s.Tp / tp
+    target = Sea(Hm0=hm0, Tp=tp, depth=D, duration=record)
+    df = s.f[1] - s.f[0]
+    for lo, hi in ((0.8, 0.95), (0.95, 1.1), (1.1, 1.25)):
+        measured = s.S[(s.f >= lo / tp - 1e-6) & (s.f <= hi / tp + 1e-6)].sum() * df
+        wanted = np.sum(0.5 * target.a[(target.f >= lo / tp - 1e-6) & (target.f <= hi / tp + 1e-6)] ** 2)
+        assert measured == pytest.approx(wanted, rel=0.15), (lo, hi, measured / wanted)
     check_paddle(gap, dx)
