@@ -130,6 +130,16 @@ def harmonics(t, eta, period, n=2, t0=None, t1=None):
     return float(c[0]), np.hypot(c[1::2], c[2::2])
 
 
+def phase(t, eta, period, t0=None, t1=None):
+    """φ (rad) of the first harmonic of η over the window, η ≈ η̄ + a cos(ωt − φ), ω = 2π/period
+    (least squares over every sample). Between two gauges Δx apart a progressive wave's φ
+    grows by k Δx: the celerity is ω Δx / Δφ."""
+    t, e = window(t, eta, t0, t1)
+    w = 2 * np.pi / period
+    c, *_ = np.linalg.lstsq(np.column_stack([np.ones_like(t), np.cos(w * t), np.sin(w * t)]), e, rcond=None)
+    return float(np.arctan2(c[2], c[1]))
+
+
 def node_position(x, a1):
     """Where the first-harmonic amplitude of gauges about a node is least: a parabola
     fitted to a_1² = r² + s² (x − x_node)² over the gauges (at least three, on both sides

@@ -60,9 +60,10 @@ def scene(tmp_path, body, t_end=0.5, dx=0.02, width=0.6, depth=0.4, mu=0.5, wall
     return path
 
 
-def run(path, until=None):
-    """Step a coupled scene; returns the simulation and each block's series by time."""
-    sim = Simulation(load_scene(path), str(path))
+def run(path, until=None, sets=()):
+    """Step a coupled scene (with ``sets`` overrides); returns the simulation and each
+    block's series by time."""
+    sim = Simulation(load_scene(path, sets), str(path))
     t_end = until or sim.scene["run"]["t_end"]
     rows = []
     while sim.t < t_end:
@@ -148,37 +149,32 @@ def test_floating_box_keeps_its_draft(tmp_path, dx):
     assert draft == pytest.approx(0.05, rel=0.03)
 
 
-def test_released_cylinder_accelerates_with_added_mass(tmp_path):
-    """ρ_s = 2000 released in settled water: a₀ = g (ρ_s − ρ_w)/(ρ_s + ρ_w) = g/3 with the
-    added mass, against g/2 from buoyancy alone; within 10 % at R/dx = 5 (9 % low measured,
-    docs/validation/coupling.md). a₀ is the initial acceleration: the slope at release of a parabola
-    fitted to w(t) over the first 30 ms. The acceleration falls as the cylinder speeds up
-    (the scheme's numerical viscosity, about 0.01 m²/s at this spacing, drags it: a mean
-    over 20 ms is 18 % low), so a straight-line fit would measure the drag as well."""
-    a = released_cylinder_acceleration(tmp_path, dx=0.01)
-    assert a == pytest.approx(G / 3, rel=0.10)
-    assert a < 0.8 * G / 2
+CYLINDER = "cases/sinking_cylinder.toml"
+
+
+def test_released_cylinder_accelerates_with_added_mass():
+    """cases/sinking_cylinder.toml: ρ_s = 2000 released in settled water, a₀ = g (ρ_s − ρ_w)/
+    (ρ_s + ρ_w) = g/3 with the added mass, against g/2 from buoyancy alone. Converging: at
+    R/dx = 5 within 10 % of g/3 and with at most half the error of R/dx = 2.5 (at least first
+    order; measured +40 % and −1.6 %). a₀ is the initial acceleration: the slope at release
+    of a parabola fitted to w(t) over the first 30 ms. The acceleration falls as the cylinder
+    speeds up (the scheme's numerical viscosity drags it), so a straight-line fit would
+    measure the drag as well."""
+    coarse, fine = (released_cylinder_acceleration(dx) for dx in (0.02, 0.01))
+    assert fine == pytest.approx(G / 3, rel=0.10)
+    assert abs(fine / (G / 3) - 1) <= 0.5 * abs(coarse / (G / 3) - 1), (coarse / (G / 3), fine / (G / 3))
+    assert fine < 0.8 * G / 2
 
 
 @pytest.mark.slow
-def test_released_cylinder_acceleration_at_finer_spacing(tmp_path):
-    """R/dx = 10: within 10 % of g/3 (5 % low measured)."""
-    assert released_cylinder_acceleration(tmp_path, dx=0.005) == pytest.approx(G / 3, rel=0.10)
+def test_released_cylinder_acceleration_at_finer_spacing():
+    """R/dx = 10: within 10 % of g/3."""
+    assert released_cylinder_acceleration(dx=0.005) == pytest.approx(G / 3, rel=0.10)
 
 
-def released_cylinder_acceleration(tmp_path, dx, window=0.03):
-    release = 0.2
-    path = scene(tmp_path, f"""
-        name = "cylinder"
-        shape = "disk"
-        density = 2000.0
-        radius = 0.05
-        spacing = 0.005
-        x = 0.4
-        z = 0.5
-        release = {release}
-        """, dx=dx, width=0.8, depth=0.8)
-    sim, s = run(path, until=release + window + 0.001)
+def released_cylinder_acceleration(dx, window=0.03):
+    release = load_scene(CYLINDER)["body"][0]["release"]
+    sim, s = run(CYLINDER, until=release + window + 0.001, sets=[f"fluid.dx={dx}"])
     after = (s["t"] > release) & (s["t"] <= release + window)
     held = s["t"] < release - 0.01
     assert np.abs(s["w"][held, 0]).max() < 1e-9                      # held still until released
@@ -231,7 +227,10 @@ def test_coupled_output_keeps_fluid_and_contact_forces_apart(tmp_path):
         assert {len(g[k]) for k in names} == {len(g["t"])} and len(g["t"]) > 10
         weight = 500.0 * 0.2 * 0.1 * G
         assert np.abs(g["fz"][:]).max() < 1e-9 * weight   # no contact: the contact force is zero ...
-        assert g["fluid_fz"][-1] > 0.0                 # ... and the water pushes up
+        # ... and the water pushes up, less than the weight while the box sinks into it (Newton:
+        # w falls, so fluid_fz − weight = m dw/dt < 0)
+        assert g["w"][-1] < 0.0 and np.all(np.diff(g["w"][:]) <= 0.0)
+        assert np.all(g["fluid_fz"][1:] > 0.0) and np.all(g["fluid_fz"][:] < weight)
         assert (f["frames/000000/kind"][:] == 3).sum() > 0   # the box's particles are in the frames
 
 

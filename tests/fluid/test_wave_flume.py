@@ -11,7 +11,7 @@ from coupling.flume import D, H, T, flume
 from coupling.plot import plot
 from coupling.spectra import sea_state
 from coupling.summary import summarize
-from coupling.waves import analyse, harmonics, node_position
+from coupling.waves import analyse, harmonics, node_position, phase
 from fluid.sea import Sea
 from fluid.wavemaker import LinearWave
 
@@ -36,7 +36,8 @@ def progressive(tmp_path_factory):
 def test_progressive_wave_height_and_period_one_wavelength_from_the_paddle(progressive):
     """`sphdem summary` of the run, at both gauges from when the wave train is established
     there (the two-period ramp, the travel at c_g and one period: 4.3 and 4.5 T) to 8.5 T:
-    zero-crossing H within 10 % of the target and T within 2 %."""
+    zero-crossing H within 10 % of the target and T within 2 % (the summary's crossings; the
+    wave's own dispersion is the celerity test's)."""
     _, out, gap, _, dx = progressive
     gauges = summarize(out)["gauges"]
     for name, x in (("g1", L), ("g1125", 1.125 * L)):
@@ -46,6 +47,17 @@ def test_progressive_wave_height_and_period_one_wavelength_from_the_paddle(progr
         assert g["H_m"] == pytest.approx(H, rel=0.10), (name, g["H_m"] / H)
         assert g["T_s"] == pytest.approx(T, rel=0.02), (name, g["T_s"] / T)
     check_paddle(gap, dx)
+
+
+def test_progressive_wave_travels_at_its_celerity(progressive):
+    """The first harmonic's phase grows from g1 to g1125 (0.125 L apart) by k Δx: over
+    4.5-8.5 T the celerity ω Δx/Δφ is linear theory's c = L/T to Stokes' third order (+1.4 %
+    at this height, the amplitude dispersion), with 2 % either side for the fit (1.000 c
+    measured)."""
+    series, *_ = progressive
+    lag = (phase(*series["g1125"], T, 4.5 * T, 8.5 * T) - phase(*series["g1"], T, 4.5 * T, 8.5 * T)) % (2 * np.pi)
+    celerity = 2 * np.pi / T * 0.125 * L / lag
+    assert 0.98 < celerity / WAVE.c < 1.034, celerity / WAVE.c
 
 
 def test_plot_of_the_flume_run(progressive, tmp_path):
@@ -90,8 +102,9 @@ def test_progressive_wave_two_wavelengths_from_the_paddle_at_finer_spacing(tmp_p
 
 @pytest.mark.slow
 def test_standing_wave_on_two_and_a_half_wavelengths(tmp_path):
-    """The long version: 2.5 L of flume, absorbing paddle, 25 periods; antinodes within 15 %
-    of 2H and nodes under 0.35 H over the last 6 periods."""
+    """The long version: 2.5 L of flume, absorbing paddle, 25 periods; antinodes within 5 %
+    of 2H and nodes under 0.25 H over the last 6 periods (the aims of
+    docs/validation/standing_wave.md)."""
     length = 2.5 * L
     gauges = {"a1": length - 0.5 * L, "a2": length - 1.5 * L, "n1": length - 0.75 * L, "n2": length - 1.75 * L}
     path = flume(tmp_path, d=D, H=H, T=T, dx=DX, length=length, t_end=25 * T, gauges=gauges, end="wall")
@@ -99,9 +112,9 @@ def test_standing_wave_on_two_and_a_half_wavelengths(tmp_path):
     for name in gauges:
         s = analyse(*series[name], 19 * T, 25 * T)
         if name.startswith("a"):
-            assert s.range == pytest.approx(2 * H, rel=0.15), (name, s.range / H)
+            assert s.range == pytest.approx(2 * H, rel=0.05), (name, s.range / H)
         else:
-            assert s.range < 0.35 * H, (name, s.range / H)
+            assert s.range < 0.25 * H, (name, s.range / H)
     check_paddle(gap, dx)
 
 

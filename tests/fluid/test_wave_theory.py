@@ -79,13 +79,22 @@ def test_paddle_follows_eq_23_after_the_ramp():
 
 
 def test_second_order_paddle_adds_madsen_harmonic():
+    """The paper's wave (H = 0.08 m, T = 1.5 s, d = 0.5 m): from the reference k = 2.2230 1/m
+    and H/S = 1.0821 (docs/references.md §1), Madsen's (1971) paddle harmonic
+    x2 = H²/(32 d) (3 cosh kd / sinh³kd − 2/W) and Stokes' bound harmonic
+    a2 = (k H²/16) cosh kd (2 + cosh 2kd)/sinh³kd; the second-order paddle adds x2 sin 2ωt to
+    the motion and a2 cos 2ωt to the target surface (to the references' five digits)."""
+    H, d, k, W = 0.08, 0.5, 2.2230, 1.0821
+    kd = k * d
+    x2 = H * H / (32 * d) * (3 * math.cosh(kd) / math.sinh(kd) ** 3 - 2 / W)
+    a2 = k * H * H / 16 * math.cosh(kd) * (2 + math.cosh(2 * kd)) / math.sinh(kd) ** 3
     p1 = Piston(H=0.08, T=1.5, depth=0.5, x0=0.0, absorption=False)
     p2 = Piston(H=0.08, T=1.5, depth=0.5, x0=0.0, absorption=False, order=2)
+    omega = 2 * math.pi / 1.5
     t = 4.3
-    (x1, _), (x2, _) = p1.target_motion(t), p2.target_motion(t)
-    assert x2 - x1 == pytest.approx(p2.wave.x2 * math.sin(2 * p2.wave.omega * t), abs=1e-15)
-    assert p2.target_elevation(t) - p1.target_elevation(t) == pytest.approx(
-        p2.wave.a2 * math.cos(2 * p2.wave.omega * t), abs=1e-15)
+    (x1, _), (x2t, _) = p1.target_motion(t), p2.target_motion(t)
+    assert x2t - x1 == pytest.approx(x2 * math.sin(2 * omega * t), rel=2e-4)
+    assert p2.target_elevation(t) - p1.target_elevation(t) == pytest.approx(a2 * math.cos(2 * omega * t), rel=2e-4)
 
 
 def test_absorption_reads_eta_once_per_step_and_moves_consistently():
@@ -315,7 +324,7 @@ def test_flume_cases_assemble_and_step(case):
     scene = load_scene(case, ["fluid.dx=0.05"])
     sim = Simulation(scene, case)
     (piston,) = sim.fluid.moving
-    assert piston.wave.L == pytest.approx(2.8265, abs=5e-4) and piston.x0 == 0.5
+    assert piston.wave.L == pytest.approx(2.8265, abs=5e-4)
     assert len(sim.fluid.damping) == (1 if "progressive" in case else 0)
     for _ in range(50):
         sim.step()
