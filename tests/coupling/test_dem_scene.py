@@ -10,6 +10,8 @@ import pytest
 
 from coupling.cli import main
 
+G = 9.81                                  # the scenes' gravity, m/s²
+
 BLOCKS = """
 [run]
 t_end = {t_end}
@@ -127,3 +129,17 @@ def test_fluid_keys_set_on_a_dem_only_scene_are_refused(tmp_path, capsys):
     assert main(["run", str(write(tmp_path, t_end=0.01)), "-o", str(out), "-q", "--set", "fluid.dx=0.04"]) == 2
     assert "[fluid] needs at least one [[fluid.block]]" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_the_dem_pile_case_starts_in_free_fall(tmp_path):
+    """cases/dem_pile.toml for its first 0.05 s: its top four rows of blocks (60 of the 120)
+    touch nothing yet and fall as Newton says, ½ g t², to within the DEM integrator's first
+    order (semi-implicit Euler falls ½ g t (t + dt): at most g t dt further)."""
+    out = tmp_path / "pile.h5"
+    assert main(["run", "cases/dem_pile.toml", "-o", str(out), "-q", "--set", "run.t_end=0.05"]) == 0
+    with h5py.File(out) as f:
+        dt, t = float(f["run/dt"][0]), float(f["run/t"][-1])
+        for k in range(60, 120):
+            z = f[f"bodies/cross{k:03d}/z"][:]
+            fall = z[0] - z[-1]
+            assert 0.5 * G * t * t <= fall <= 0.5 * G * t * t + G * t * dt, (k, fall / (0.5 * G * t * t) - 1)
