@@ -1,6 +1,7 @@
-"""`sphdem sweep` on a LocalCluster of two workers: a 2 × 2 product over the still tank of
-cases/hydrostatic_tank.toml (gravity 9.81 and 4.905 m/s², spacing 0.05 m and a bad -1 m)."""
+"""`sphdem sweep` on a LocalCluster of two workers over the still tank of
+cases/hydrostatic_tank.toml."""
 import csv
+import math
 from pathlib import Path
 
 import pytest
@@ -11,33 +12,43 @@ CASE = str(Path(__file__).parents[2] / "cases" / "hydrostatic_tank.toml")
 RHO0, DEPTH, Z_PROBE = 1000.0, 0.5, 0.05          # the case's water and its `bottom` probe
 
 
+def rows(folder):
+    return list(csv.DictReader(open(folder / "sweep.csv")))
+
+
 def test_sweep_runs_the_product_records_failures_and_skips_what_is_done(tmp_path, capsys):
-    """Four members, one table of four rows: the two with dx = -1 failed with exit 2 and the
-    scene's message, nothing run; the two others complete, each with its own gravity: the mean
-    bottom pressure within 1.5 % of ρ g (H − z) (the still tank's probe tolerance). Run again:
-    nothing runs, no output is rewritten."""
+    """A 2 × 2 product (gravity 9.81 and 4.905 m/s², dx 0.05 and 0.04 m) on two workers: four
+    outputs and one table of four rows, each member with its own gravity and spacing (the
+    mean bottom pressure within 1.5 % of ρ g (H − z), the still tank's probe tolerance, H the
+    top of the rows laid: 0.5 m at dx = 0.05 m, 0.48 m at 0.04 m). The same sweep
+    with a third, bad spacing (-1 m): the two new members fail with exit 2 and the scene's
+    message without running, the four complete ones are not run again (their outputs
+    untouched), and the table has six rows."""
     folder = tmp_path / "sweep"
-    args = ["sweep", CASE, "--vary", "run.gravity=9.81,4.905", "--vary", "fluid.dx=0.05,-1",
-            "--set", "run.t_end=0.2", "-o", str(folder), "--workers", "2"]
-    assert main(args) == 1                                  # a member failed
-    assert "4 members, 2 run now, 2 complete" in capsys.readouterr().err    # the bad ones never ran
-    rows = list(csv.DictReader(open(folder / "sweep.csv")))
-    assert len(rows) == 4
-    for row in rows:
-        if row["fluid.dx"] == "-1":
-            assert (row["status"], row["exit_code"]) == ("failed", "2")
-            assert "[fluid] dx" in row["message"] and not (folder / f"{row['member']}.h5").exists()
-        else:
-            assert (row["status"], row["exit_code"]) == ("complete", "0")
-            g = float(row["run.gravity"])
-            assert float(row["pressures.bottom.mean_Pa"]) == pytest.approx(RHO0 * g * (DEPTH - Z_PROBE), rel=0.015)
+    common = ["sweep", CASE, "--vary", "run.gravity=9.81,4.905", "--set", "run.t_end=0.2", "-o", str(folder),
+              "--workers", "2"]
+    assert main(common + ["--vary", "fluid.dx=0.05,0.04"]) == 0
+    assert "4 members, 4 run now, 4 complete" in capsys.readouterr().err
+    table = rows(folder)
+    assert len(table) == 4 and all(r["status"] == "complete" and r["exit_code"] == "0" for r in table)
+    for r in table:
+        g, dx = float(r["run.gravity"]), float(r["fluid.dx"])
+        surface = dx * math.floor(DEPTH / dx + 1e-9)
+        assert float(r["pressures.bottom.mean_Pa"]) == pytest.approx(RHO0 * g * (surface - Z_PROBE), rel=0.015), r
     outputs = sorted(folder.glob("*.h5"))
-    assert len(outputs) == 2
+    assert len(outputs) == 4
     before = {p: p.stat().st_mtime_ns for p in outputs}
-    assert main(args) == 1
-    assert "0 run now" in capsys.readouterr().err
+    assert main(common + ["--vary", "fluid.dx=0.05,0.04,-1"]) == 1           # a member failed
+    assert "6 members, 0 run now, 4 complete" in capsys.readouterr().err
     assert {p: p.stat().st_mtime_ns for p in outputs} == before
-    assert len(list(csv.DictReader(open(folder / "sweep.csv")))) == 4
+    table = rows(folder)
+    assert len(table) == 6
+    for r in table:
+        if r["fluid.dx"] == "-1":
+            assert (r["status"], r["exit_code"]) == ("failed", "2") and "[fluid] dx" in r["message"]
+            assert not (folder / f"{r['member']}.h5").exists()
+        else:
+            assert r["status"] == "complete"
 
 
 @pytest.mark.parametrize("vary, message", [("fluid.dx", "expected SECTION.KEY=V1,V2"),
