@@ -181,6 +181,9 @@ def main(argv=None) -> int:
     except SceneError as err:
         print(f"sphdem: error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:               # the reader (`| head`) has what it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())     # no second error at exit
+        return 0
 
 
 def _summary(args) -> int:

@@ -4,7 +4,8 @@
   elevation in m, fronts in m);
 - ``NAME_bodies.png``: each block's x, z (m), rotation (deg) and the fluid's force on it
   (N/m; the contact force in a scene without fluid) over time;
-- ``NAME_<field>_t<time>s.png``: particle frames, the water coloured by pressure (kPa),
+- ``NAME_<field>_t<time>s.png``: particle frames (a scene without fluid: the blocks' spheres and
+  the walls' lines), the water coloured by pressure (kPa),
   speed (m/s) or density (kg/m³), walls grey, the piston dark grey, blocks orange, like
   the seed paper's Fig. 8; the same colour scale in every frame of one call;
 - ``NAME_<field>.mp4`` (``NAME_<field>.gif`` where ffmpeg is missing) with ``movie``.
@@ -149,6 +150,13 @@ class _Canvas:
         import matplotlib.pyplot as plt
 
         self.f, self.name, self.opts = f, name, opts
+        # a scene without fluid has no wall particles: its walls are drawn as the DEM's lines
+        if scene.get("fluid"):
+            self.lines = []
+        else:
+            from .assemble import dem_wall_points
+
+            self.lines = dem_wall_points(scene)
         label, self.cmap = FIELDS[opts.field]
         self.label = label
         self.window = opts.window or self._extent(names)
@@ -163,6 +171,9 @@ class _Canvas:
 
     def _extent(self, names):
         lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+        for line in self.lines:
+            pts = np.asarray(line, float)
+            lo, hi = np.minimum(lo, pts.min(axis=0)), np.maximum(hi, pts.max(axis=0))
         for n in names:
             g = self.f["frames"][n]
             for k, key in enumerate("xz"):
@@ -204,18 +215,28 @@ class _Canvas:
             m = inside & (kind == k)
             if m.any():
                 ax.scatter(x[m], z[m], s=self.size, c=colour, marker="s", linewidths=0, label=label)
+        for line in self.lines:
+            ax.plot(*np.asarray(line).T, color=SOLIDS[1][0], lw=2)
         water = inside & (kind == 0)
+        if not water.any():                         # blocks only (or no water in view): nothing to colour
+            ax.set_title(f"{self.name}: t = {g.attrs['t']:.3f} s", fontsize=10)
+            self._frame_axes()
+            return
         sc = ax.scatter(x[water], z[water], s=self.size, c=_values(g, self.opts.field)[water], cmap=self.cmap,
                         vmin=self.vmin, vmax=self.vmax, marker="o", linewidths=0)
         if self.colorbar is None:
             self.colorbar = self.fig.colorbar(sc, ax=ax, shrink=0.85, label=self.label)
+        ax.set_title(f"{self.name}: t = {g.attrs['t']:.3f} s, {self.label}", fontsize=10)
+        self._frame_axes()
+
+    def _frame_axes(self):
+        ax = self.ax
         x0, x1, z0, z1 = self.window
         ax.set_xlim(x0, x1)
         ax.set_ylim(z0, z1)
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("z (m)")
-        ax.set_title(f"{self.name}: t = {g.attrs['t']:.3f} s, {self.label}", fontsize=10)
 
     def close(self):
         import matplotlib.pyplot as plt
