@@ -58,3 +58,17 @@ def test_a_malformed_vary_is_refused(tmp_path, capsys, vary, message):
     assert main(["sweep", CASE, "--vary", vary, "-o", str(tmp_path / "s")]) == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "s").exists()
+
+
+def test_a_sweep_runs_on_a_running_scheduler(tmp_path, capsys):
+    """--scheduler ADDRESS: the members run on that cluster's workers (here one worker of a
+    cluster started for the test), the same table comes back."""
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        assert main(["sweep", CASE, "--vary", "run.gravity=9.81", "--set", "run.t_end=0.1", "--set", "fluid.dx=0.05",
+                     "-o", str(tmp_path / "s"), "--scheduler", cluster.scheduler_address]) == 0
+    (row,) = rows(tmp_path / "s")
+    assert row["status"] == "complete"
+    surface = 0.05 * math.floor(DEPTH / 0.05 + 1e-9)
+    assert float(row["pressures.bottom.mean_Pa"]) == pytest.approx(RHO0 * 9.81 * (surface - Z_PROBE), rel=0.015)
