@@ -47,6 +47,17 @@ def threads(text: str) -> int:
     return n
 
 
+def seconds(text: str) -> float:
+    """A duration in seconds, zero or more."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"expected a duration in seconds, 0 or more, got {text!r}")
+    return value
+
+
 def numbers(count=None):
     """An argparse type: comma-separated numbers (exactly ``count`` of them if given)."""
     def parse(text):
@@ -87,7 +98,7 @@ def _parser():
     fmt.add_argument("--csv", action="store_true", help="as one CSV row with a header")
     s.add_argument("--from", dest="t0", type=float, metavar="T0", help="start every window at T0 (s) "
                    "(default: when the wave train is established at each probe; t = 0 without a wavemaker)")
-    s.add_argument("--filter", type=float, default=0.0, metavar="SECONDS",
+    s.add_argument("--filter", type=seconds, default=0.0, metavar="SECONDS",
                    help="running mean over this time on the pressures before their peaks (default 0: none)")
     p = sub.add_parser("plot", help="figures of a run: probes, blocks, particle frames, a movie")
     p.add_argument("output", metavar="OUT.h5")

@@ -15,7 +15,9 @@ class SceneError(ValueError):
     """A scene that cannot be run; the message says what is wrong and where."""
 
 
-def _nearest(word, options):
+def nearest(word, options):
+    """The hint " (did you mean 'X'?)" with X the closest of ``options`` to a mistyped
+    ``word``, or "" when none is close."""
     close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.5)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
@@ -39,7 +41,7 @@ def _convert(value, key, where):
             raise SceneError(f"{where}: expected a string, got {value!r}")
         if key.choices and value not in key.choices:
             raise SceneError(f"{where}: must be one of {', '.join(key.choices)}; got '{value}'"
-                             + _nearest(value, key.choices))
+                             + nearest(value, key.choices))
     elif key.type is list:
         if not isinstance(value, list):
             raise SceneError(f"{where}: expected a list, got {value!r}")
@@ -58,7 +60,7 @@ def _table(data, name, section, where, kind=None):
     sub = {k.split(".", 1)[1] for k in SCHEMA if k.startswith(name + ".")}
     for k in data:
         if k not in section.keys and k not in sub:
-            raise SceneError(f"{where}: unknown key '{k}'" + _nearest(k, list(section.keys) + list(sub)))
+            raise SceneError(f"{where}: unknown key '{k}'" + nearest(k, list(section.keys) + list(sub)))
     if kind is None and section.kinds:             # a single table whose kind key has a default
         key = section.keys[section.kind_key]
         kind = _convert(data[section.kind_key], key, f"{where} {section.kind_key}") if section.kind_key in data \
@@ -112,7 +114,7 @@ def validate(data: dict, path: str = "<scene>") -> dict:
         if k in PLANNED:
             raise SceneError(f"{path}: [{k}]: {PLANNED[k]} is not implemented in this version")
         if k not in tops:
-            raise SceneError(f"{path}: unknown section [{k}]" + _nearest(k, tops))
+            raise SceneError(f"{path}: unknown section [{k}]" + nearest(k, tops))
     scene = {}
     for name, section in SCHEMA.items():
         top, _, child = name.partition(".")
@@ -135,7 +137,7 @@ def apply_sets(data: dict, sets, path="<scene>") -> None:
         top, key = name.strip().split(".", 1)
         section = SCHEMA.get(top)
         if section is None or section.array:
-            raise SceneError(f"--set {item}: no table [{top}]" + _nearest(top, [s for s in SCHEMA if "." not in s]))
+            raise SceneError(f"--set {item}: no table [{top}]" + nearest(top, [s for s in SCHEMA if "." not in s]))
         try:
             value = tomllib.loads(f"v = {text}")["v"]
         except tomllib.TOMLDecodeError:
@@ -146,6 +148,8 @@ def apply_sets(data: dict, sets, path="<scene>") -> None:
 def load_scene(path, sets=()) -> dict:
     """Read, override and validate a scene file."""
     path = Path(path)
+    if path.is_dir():
+        raise SceneError(f"{path}: is a folder; name a scene file (e.g. {path / 'scene.toml'})")
     try:
         data = tomllib.loads(path.read_text())
     except FileNotFoundError:

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import checkpoint
-from .scene import SceneError, load_scene
+from .scene import SceneError, load_scene, nearest
+from .schema import SCHEMA
 from .summary import flat, open_output, summarize, to_json
 
 def parse_vary(text):
@@ -34,6 +35,12 @@ def parse_vary(text):
     items = [v.strip() for v in values.split(",")]
     if not sep or not re.fullmatch(r"[A-Za-z_]\w*\.[A-Za-z_]\w*", key.strip()) or not all(items):
         raise SceneError(f"--vary {text!r}: expected SECTION.KEY=V1,V2,... (e.g. wavemaker.H=0.10,0.12)")
+    section, name = key.strip().split(".")
+    tables = [s for s, sec in SCHEMA.items() if not sec.array and "." not in s]
+    if section not in tables:
+        raise SceneError(f"--vary {key.strip()}: no table [{section}]" + nearest(section, tables))
+    if name not in SCHEMA[section].keys:
+        raise SceneError(f"--vary {key.strip()}: [{section}] has no key '{name}'" + nearest(name, SCHEMA[section].keys))
     return key.strip(), items
 
 

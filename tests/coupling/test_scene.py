@@ -36,6 +36,11 @@ def test_bad_scene_exits_2_with_message_and_no_file(tmp_path, capsys, edit, expe
     assert not out.exists()
 
 
+def test_a_folder_named_as_the_scene_is_refused(tmp_path, capsys):
+    code, out = _run(tmp_path, tmp_path)
+    assert code == 2 and "is a folder; name a scene file" in capsys.readouterr().err and not out.exists()
+
+
 def test_bad_override_exits_2(tmp_path, capsys, tiny_tank):
     code, out = _run(tmp_path, tiny_tank, "--set", "fluid.kernal=\"cubic\"")
     assert code == 2 and "unknown key 'kernal' (did you mean 'kernel'?)" in capsys.readouterr().err

@@ -53,7 +53,9 @@ def test_sweep_runs_the_product_records_failures_and_skips_what_is_done(tmp_path
 
 @pytest.mark.parametrize("vary, message", [("fluid.dx", "expected SECTION.KEY=V1,V2"),
                                            ("dx=0.1,0.2", "expected SECTION.KEY=V1,V2"),
-                                           ("fluid.dx=0.1,", "expected SECTION.KEY=V1,V2")])
+                                           ("fluid.dx=0.1,", "expected SECTION.KEY=V1,V2"),
+                                           ("nosuch.key=1,2", "--vary nosuch.key: no table [nosuch]"),
+                                           ("fluid.dxx=1,2", "[fluid] has no key 'dxx' (did you mean 'dx'?)")])
 def test_a_malformed_vary_is_refused(tmp_path, capsys, vary, message):
     assert main(["sweep", CASE, "--vary", vary, "-o", str(tmp_path / "s")]) == 2
     assert message in capsys.readouterr().err
