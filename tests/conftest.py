@@ -14,6 +14,19 @@ def pytest_configure(config):
         os.environ["NUMBA_NUM_THREADS"] = str(max(1, (os.cpu_count() or 1) // int(workers)))
 
 
+# The files that take longest (a few minutes each on one core), started first so that the
+# xdist workers, which take a file at a time, finish together rather than one waiting on
+# the last long file.
+LONGEST_FIRST = ("test_absorption.py", "test_wave_flume.py", "test_breakwater.py", "test_coupled.py",
+                 "test_stability_blocks.py", "test_stability.py", "test_guide.py", "test_results.py",
+                 "test_hydrostatic.py", "test_dam_break.py")
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))       # stable: file order kept within
+
+
 @pytest.fixture(scope="module")
 def one_thread():
     """One numba thread for a test module whose scenes hold a few hundred to a few thousand
