@@ -7,6 +7,8 @@ import os
 
 import numpy as np
 
+from solids.shapes import rotate
+
 from .scene import SceneError
 
 # numpy memory per particle of the fluid solver at the default support (h = 2 dx): measured
@@ -14,11 +16,6 @@ from .scene import SceneError
 # neighbour table; the rest scales with the particle count alone.
 BYTES_PER_PARTICLE = 1600
 BYTES_PER_NEIGHBOUR = 4
-
-
-def _rotate(points, theta):
-    c, s = math.cos(theta), math.sin(theta)
-    return points @ np.array([[c, s], [-s, c]])
 
 
 def _inside(walls, x, z):
@@ -42,20 +39,11 @@ def check_bodies(walls, entries):
         if x < xmin or x > xmax or z < zmin:
             raise SceneError(f"{e.where}: '{e.name}' placed outside the walls (centre of mass at x = {x:g}, "
                              f"z = {z:g} m; the walls span x {xmin:g}..{xmax:g} m, z from {zmin:g} m)")
-        centres = np.array([x, z]) + _rotate(e.shape.centres, theta)
+        centres = np.array([x, z]) + rotate(e.shape.centres, theta)
         k = _inside(walls, centres[:, 0], centres[:, 1])
         if k is not None:
             raise SceneError(f"{e.where}: '{e.name}' placed inside the solid of [[wall]] #{k + 1} (centre of mass "
                              f"at x = {x:g}, z = {z:g} m): move it into the open")
-
-
-def _polygon_holds(outline, x, z):
-    """Even-odd rule: is (x, z) inside the closed polygon ``outline``?"""
-    inside = False
-    for (x1, z1), (x2, z2) in zip(outline, np.roll(outline, -1, axis=0)):
-        if (z1 > z) != (z2 > z) and x < x1 + (z - z1) * (x2 - x1) / (z2 - z1):
-            inside = not inside
-    return inside
 
 
 def _around(x, z, radius):
@@ -67,6 +55,8 @@ def _around(x, z, radius):
 def check_probes(scene, path, walls, entries):
     """No pressure probe deeper than dx/2 inside a [[wall]]'s solid or a block at the start:
     one on or near a face reads the water that touches it, as a pressure cell there does."""
+    from fluid.geometry import inside_polygon
+
     dx = scene["fluid"]["dx"]
     for n, p in enumerate(scene["probe"]):
         if p["kind"] != "pressure":
@@ -79,8 +69,8 @@ def check_probes(scene, path, walls, entries):
                                  f"[[wall]] #{k + 1}: put it on the face, where a pressure cell sits")
         for e in entries:
             x, z, theta = e.pose
-            local = _rotate(np.column_stack([xs - x, zs - z]), -theta)
-            if all(_polygon_holds(e.shape.outline, *q) for q in local):
+            local = rotate(np.column_stack([xs - x, zs - z]), -theta)
+            if np.all(inside_polygon(local[:, 0], local[:, 1], e.shape.outline)):
                 raise SceneError(f"{where}: the point (x = {p['x']:g}, z = {p['z']:g} m) lies inside block "
                                  f"'{e.name}' at the start: put it on the block's face or in the water")
 

@@ -18,6 +18,12 @@ PAPER_SPACING = 0.002
 """Surface-sphere spacing of the paper's cross blocks (m)."""
 
 
+def rotate(points, theta):
+    """Body-frame (x, z) points (n, 2) turned counter-clockwise by theta."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.asarray(points) @ np.array([[c, s], [-s, c]])
+
+
 @dataclass(frozen=True)
 class Shape:
     """A multi-sphere block template.

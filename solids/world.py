@@ -17,7 +17,7 @@ import numpy as np
 import pybullet as pb
 
 from .contact import G, ContactLaw, damping_offset
-from .shapes import Shape
+from .shapes import Shape, rotate
 
 State = namedtuple("State", "x z theta u w omega")
 """Block state arrays, one entry per block in the order they were added."""
@@ -49,12 +49,6 @@ _SPHERE = '<collision><origin xyz="{x!r} 0 {z!r}"/><geometry><sphere radius="{r!
 def _quaternion(theta):
     """pybullet quaternion (x, y, z, w) of a counter-clockwise turn theta in x-z."""
     return (0.0, np.sin(-0.5 * theta), 0.0, np.cos(-0.5 * theta))
-
-
-def _rotate(points, theta):
-    """Body-frame (x, z) points turned counter-clockwise by theta."""
-    c, s = np.cos(theta), np.sin(theta)
-    return points @ np.array([[c, s], [-s, c]])
 
 
 class DemWorld:
@@ -138,7 +132,7 @@ class DemWorld:
         pose, velocity = np.asarray(pose, dtype=float), np.asarray(velocity, dtype=float)
         if pose.shape != (3,) or velocity.shape != (3,) or not np.all(np.isfinite(np.r_[pose, velocity])):
             raise ValueError(f"block {name!r}: pose (x, z, theta) and velocity (u, w, omega) must be 3 finite numbers")
-        centres = pose[:2] + _rotate(shape.centres, pose[2])
+        centres = pose[:2] + rotate(shape.centres, pose[2])
         if check:
             self._check_block_clear(name, centres, shape.radii)
 
@@ -367,7 +361,7 @@ class DemWorld:
         """World sphere centres and radii of each block at the present state."""
         if self._spheres is None:
             s = self._state
-            self._spheres = [(np.array([s.x[i], s.z[i]]) + _rotate(shape.centres, s.theta[i]), shape.radii)
+            self._spheres = [(np.array([s.x[i], s.z[i]]) + rotate(shape.centres, s.theta[i]), shape.radii)
                              for i, shape in enumerate(self.shapes)]
         return self._spheres
 

@@ -14,6 +14,7 @@ from coupling.cli import main
 from fluid.health import density_consistency
 from fluid.packing import spacing
 
+from .fluid.flumes import PaddleWatch, check_paddle
 from .stability import CASES, G, case, fluid_of, run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
@@ -182,18 +183,12 @@ def test_piston_at_its_largest_stroke_keeps_the_water_in_front(dx, record_proper
     particles (dx/2 behind its face); the stroke and the largest excursion are recorded."""
     sim = case("stability/piston_stroke.toml", f"fluid.dx={dx}")
     (paddle,) = sim.fluid.moving
-    seen = {"gap": np.inf, "excursion": 0.0}
-
-    def watch(sim):
-        P, fl = fluid_of(sim)
-        seen["gap"] = min(seen["gap"], float(P.x[fl].min()) - paddle.x)
-        seen["excursion"] = max(seen["excursion"], abs(paddle.x - paddle.x0))
-
+    watch = PaddleWatch()
     run(sim, watch)
     record_property("stroke_over_d", paddle.wave.stroke / 0.2)
-    record_property("excursion_over_half_stroke", seen["excursion"] / (0.5 * paddle.wave.stroke))
-    record_property("gap_over_dx", seen["gap"] / sim.fluid.dx)
-    assert seen["gap"] > -0.5 * sim.fluid.dx, seen["gap"] / sim.fluid.dx
+    record_property("excursion_over_half_stroke", watch.excursion / (0.5 * paddle.wave.stroke))
+    record_property("gap_over_dx", watch.gap / sim.fluid.dx)
+    check_paddle(watch.gap, sim.fluid.dx)
 
 
 def test_a_step_far_too_large_is_stopped_with_a_diagnosis(tmp_path, capsys):
