@@ -184,6 +184,19 @@ def report(h5, threads=None):
     print("\n".join(lines))
 
 
+def run_case(case, output, threads=0, sets=()):
+    """`sphdem run` of ``case`` into ``output`` in a child process, with ``threads`` numba
+    threads (0: all cores) and ``sets`` overrides; exits with its code if it fails."""
+    cmd = [sys.executable, "-m", "coupling.cli", "run", str(case), "-o", str(output), "-q"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    for s in sets:
+        cmd += ["--set", s]
+    rc = subprocess.call(cmd)
+    if rc:
+        sys.exit(rc)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--report", help="report on an existing output instead of running")
@@ -194,14 +207,7 @@ def main():
     args = ap.parse_args()
     if args.report:
         return report(args.report, args.threads or None)
-    cmd = [sys.executable, "-m", "coupling.cli", "run", str(CASE), "-o", args.output, "-q"]
-    if args.threads:
-        cmd += ["--threads", str(args.threads)]
-    for s in args.set:
-        cmd += ["--set", s]
-    rc = subprocess.call(cmd)
-    if rc:
-        sys.exit(rc)
+    run_case(CASE, args.output, args.threads, args.set)
     report(args.output, args.threads or os.cpu_count())
 
 

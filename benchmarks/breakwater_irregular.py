@@ -12,8 +12,6 @@ import argparse
 import datetime
 import os
 import platform
-import subprocess
-import sys
 import tomllib
 from pathlib import Path
 
@@ -24,9 +22,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from breakwater import run_case  # noqa: E402  (benchmarks/breakwater.py)
+from coupling.assemble import sea_of  # noqa: E402
 from coupling.spectra import incident_reflected  # noqa: E402
 from coupling.summary import summarize  # noqa: E402
-from fluid.sea import Sea, spectrum  # noqa: E402
+from fluid.sea import spectrum  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater_irregular.toml"
@@ -46,9 +46,7 @@ def report(h5, threads=None, t0=None):
         x = [s["gauges"][n]["x_m"] for n in names]
         series = [(f[f"probes/{n}/t"][:], f[f"probes/{n}/value"][:]) for n in names]
         r = incident_reflected(series, x, wm["depth"], toe["t0_s"], g=scene["run"]["gravity"])
-    sea = Sea(Hm0=wm["Hm0"], Tp=wm["Tp"], depth=wm["depth"], kind=wm["spectrum"], gamma=wm.get("gamma") or 1.0,
-              f_min=wm["f_min"], f_max=wm["f_max"], components=wm["components"],
-              duration=wm["duration"] or scene["run"]["t_end"])
+    sea = sea_of(wm, scene["run"]["t_end"], scene["run"]["gravity"])
     fig, ax = plt.subplots(figsize=(8, 4))
     f = np.linspace(0.2, 3.0, 600)
     ax.plot(f, spectrum(f, wm["Hm0"], wm["Tp"], wm["spectrum"], wm.get("gamma") or 1.0), "k", lw=1.5, label="target")
@@ -114,14 +112,7 @@ def main():
     args = ap.parse_args()
     if args.report:
         return report(args.report, args.threads or None, args.t0)
-    cmd = [sys.executable, "-m", "coupling.cli", "run", str(CASE), "-o", args.output, "-q"]
-    if args.threads:
-        cmd += ["--threads", str(args.threads)]
-    for s in args.set:
-        cmd += ["--set", s]
-    rc = subprocess.call(cmd)
-    if rc:
-        sys.exit(rc)
+    run_case(CASE, args.output, args.threads, args.set)
     report(args.output, args.threads or os.cpu_count())
 
 

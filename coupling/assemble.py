@@ -3,7 +3,7 @@ import math
 from collections import namedtuple
 
 from . import placement
-from .scene import SceneError
+from .scene import SceneError, design_wave
 
 Block = namedtuple("Block", "name shape density pose velocity fixed release where")
 
@@ -109,11 +109,11 @@ def _check_wave(wm, dx, g, where):
     for the spacing."""
     from fluid.wavemaker import wave_number
 
-    d = wm["depth"]
+    d, (H, T) = wm["depth"], design_wave(wm)
     if wm["spectrum"] == "regular":
-        H, T, short, h_key, t_key = wm["H"], wm["T"], wm["T"], "H", "T"
+        short, h_key, t_key = T, "H", "T"
     else:
-        H, T, h_key = wm["Hm0"], wm["Tp"], "Hm0"
+        h_key = "Hm0"
         short, t_key = (1 / wm["f_max"], "f_max") if wm["f_max"] else (T / 3, "Tp")
         if wm["f_max"] and wm["f_min"] and wm["f_max"] <= wm["f_min"]:
             raise SceneError(f"{where} f_max: the band {wm['f_min']:g}-{wm['f_max']:g} Hz is empty")
@@ -139,7 +139,7 @@ def _check_wave(wm, dx, g, where):
                          f"{MIN_L_DX:g}" + (")" if t_key == "T" else "; a sea's band can end lower: f_max)"))
 
 
-def _sea(wm, t_end, g, where):
+def sea_of(wm, t_end, g, where="[wavemaker]"):
     """The irregular sea of a [wavemaker] with a spectrum (fluid/sea.py), or None for a regular wave."""
     if wm["spectrum"] == "regular":
         return None
@@ -182,8 +182,8 @@ def _wave_parts(scene, path, blocks):
         if height <= wm["depth"]:
             raise SceneError(f"{where} height: the paddle ({height:g} m) must stand above the water ({wm['depth']:g} m)")
         g = scene["run"]["gravity"]
-        sea = _sea(wm, scene["run"]["t_end"], g, where)
-        H, T = (wm["H"], wm["T"]) if sea is None else (wm["Hm0"], wm["Tp"])
+        sea = sea_of(wm, scene["run"]["t_end"], g, where)
+        H, T = design_wave(wm)
         try:
             pistons.append(Piston(H=H, T=T, depth=wm["depth"], x0=wm["x0"], swl=wm["swl"],
                                   height=height, ramp_periods=wm["ramp"], absorption=wm["absorption"],

@@ -15,6 +15,13 @@ class SceneError(ValueError):
     """A scene that cannot be run; the message says what is wrong and where."""
 
 
+def design_wave(wm) -> tuple:
+    """(H, T) of a resolved [wavemaker]: a regular wave's H and T, or a sea's Hm0 and Tp."""
+    if wm.get("spectrum", "regular") == "regular":
+        return wm["H"], wm["T"]
+    return wm["Hm0"], wm["Tp"]
+
+
 def nearest(word, options):
     """The hint " (did you mean 'X'?)" with X the closest of ``options`` to a mistyped
     ``word``, or "" when none is close."""

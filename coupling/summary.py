@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .scene import SceneError
+from .scene import SceneError, design_wave
 from .spectra import incident_reflected, sea_state
 from .waves import analyse
 
@@ -70,8 +70,7 @@ class Windows:
         if wm is not None:                       # the regular wave, or a sea's peak wave (Hm0, Tp)
             from fluid.wavemaker import LinearWave
 
-            H, T = (wm["H"], wm["T"]) if wm.get("spectrum", "regular") == "regular" else (wm["Hm0"], wm["Tp"])
-            self.wave = LinearWave(H, T, wm["depth"], scene["run"]["gravity"])
+            self.wave = LinearWave(*design_wave(wm), wm["depth"], scene["run"]["gravity"])
         self.x_paddle = None if wm is None else wm["x0"]
         self.ramp = 0.0 if wm is None else wm["ramp"] * self.wave.T
 
