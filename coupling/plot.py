@@ -55,8 +55,16 @@ def plot(path, folder=None, frames=FrameOptions()) -> list:
     return written
 
 
-def _title(fig, name, what):
+def _save(fig, folder, name, what, suffix):
+    """Title the figure with the run's name, write it as ``folder``/NAME_``suffix``.png, close it."""
+    import matplotlib.pyplot as plt
+
     fig.suptitle(f"{name}: {what}", fontsize=10)
+    fig.tight_layout()
+    out = folder / f"{name}_{suffix}.png"
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
 
 
 def _probes(f, folder, name):
@@ -78,12 +86,7 @@ def _probes(f, folder, name):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=min(len(names), 8), loc="upper left")
     axes[-1, 0].set_xlabel("t (s)")
-    _title(fig, name, "probes")
-    fig.tight_layout()
-    out = folder / f"{name}_probes.png"
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return _save(fig, folder, name, "probes", "probes")
 
 
 def _bodies(f, folder, name):
@@ -106,12 +109,7 @@ def _bodies(f, folder, name):
     if len(bodies) <= 12:
         axes[0].legend(fontsize=7, ncol=min(len(bodies), 6), loc="upper left")
     axes[-1].set_xlabel("t (s)")
-    _title(fig, name, "blocks")
-    fig.tight_layout()
-    out = folder / f"{name}_bodies.png"
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return _save(fig, folder, name, "blocks", "bodies")
 
 
 def _frame_index(f):

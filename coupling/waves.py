@@ -118,25 +118,29 @@ def read_gauges(path, swl=0.0):
     return out
 
 
+def _harmonic_fit(t, eta, period, n, t0, t1):
+    """Least-squares coefficients of η ≈ c_0 + Σ_m (c_2m−1 cos mωt + c_2m sin mωt), m = 1..n."""
+    t, e = window(t, eta, t0, t1)
+    w = 2 * np.pi / period
+    cols = [np.ones_like(t)] + [f(m * w * t) for m in range(1, n + 1) for f in (np.cos, np.sin)]
+    c, *_ = np.linalg.lstsq(np.column_stack(cols), e, rcond=None)
+    return c
+
+
 def harmonics(t, eta, period, n=2, t0=None, t1=None):
     """Least-squares fit η ≈ η̄ + Σ_m a_m cos(m ω t − φ_m), ω = 2π/period, m = 1..n, over
     the window: (η̄, [a_1, ..., a_n]) in m. Near a standing wave's node a_1 grows with the
     distance from it (a_1 ≈ H k |x − x_node| for the full standing wave of height 2H),
     while a_2 is the second order that a node keeps."""
-    t, e = window(t, eta, t0, t1)
-    w = 2 * np.pi / period
-    cols = [np.ones_like(t)] + [f(m * w * t) for m in range(1, n + 1) for f in (np.cos, np.sin)]
-    c, *_ = np.linalg.lstsq(np.column_stack(cols), e, rcond=None)
+    c = _harmonic_fit(t, eta, period, n, t0, t1)
     return float(c[0]), np.hypot(c[1::2], c[2::2])
 
 
 def phase(t, eta, period, t0=None, t1=None):
     """φ (rad) of the first harmonic of η over the window, η ≈ η̄ + a cos(ωt − φ), ω = 2π/period
-    (least squares over every sample). Between two gauges Δx apart a progressive wave's φ
-    grows by k Δx: the celerity is ω Δx / Δφ."""
-    t, e = window(t, eta, t0, t1)
-    w = 2 * np.pi / period
-    c, *_ = np.linalg.lstsq(np.column_stack([np.ones_like(t), np.cos(w * t), np.sin(w * t)]), e, rcond=None)
+    (the fit of ``harmonics``). Between two gauges Δx apart a progressive wave's φ grows by
+    k Δx: the celerity is ω Δx / Δφ."""
+    c = _harmonic_fit(t, eta, period, 1, t0, t1)
     return float(np.arctan2(c[2], c[1]))
 
 
