@@ -1,12 +1,12 @@
 """Active absorption in the coarse test flume (tests/fluid/flumes.py): one wavelength closed
 by a reflecting wall, steady with absorption and growing without it, and the standing
-wave's antinode and node."""
+wave's antinode and node (its envelope, and where the node lies)."""
 import pytest
 
 from coupling.flume import H, T
-from coupling.waves import analyse, heights_in_windows
+from coupling.waves import analyse, harmonics, heights_in_windows, node_position
 
-from .flumes import RETURN, check_paddle, wall_flume
+from .flumes import L, NODE_GAUGES, RETURN, check_paddle, wall_flume
 
 pytestmark = pytest.mark.usefixtures("one_thread")       # the flumes hold 1,000-1,500 particles
 
@@ -46,6 +46,21 @@ def test_standing_wave_envelope_at_antinode_and_node(absorbing):
     series, *_ = absorbing
     t_end = RETURN + 10 * T
     anti = analyse(*series["antinode"], t_end - 6 * T, t_end)
-    node = analyse(*series["node"], t_end - 6 * T, t_end)
+    node = analyse(*series["n0"], t_end - 6 * T, t_end)
     assert anti.range == pytest.approx(2 * H, rel=0.05), anti.range / H
     assert node.range < 0.25 * H, node.range / H
+
+
+def test_standing_wave_node_lies_where_theory_puts_it(absorbing):
+    """With the wall pressure extrapolated from the fluid (the default wall rule,
+    fluid/boundary.py) the node nearest the wall, fitted to the first-harmonic amplitude of
+    seven gauges 2 dx apart about 3L/4 over the last 6 periods, is within 0.75 dx (1 % of
+    L) of L/4 from the wall, as in linear theory; the a_1 left there is under 0.1 H.
+    With the paper's mean-density rule (eq. 11) it was -0.82 dx, toward the paddle, and
+    -1.5 dx in the paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
+    series, _, _, _, dx = absorbing
+    t_end = RETURN + 10 * T
+    a1 = [harmonics(*series[name], T, 2, t_end - 6 * T)[1][0] for name in NODE_GAUGES]
+    x_node, rest = node_position(list(NODE_GAUGES.values()), a1)
+    assert abs(x_node - 0.75 * L) < 0.75 * dx, (x_node - 0.75 * L) / dx
+    assert rest < 0.1 * H, rest / H

@@ -1,7 +1,7 @@
 """The numerical wave flume at coarse resolution on short flumes (tests/fluid/flumes.py):
-progressive wave height and period one wavelength from the paddle, the standing wave's node
-where theory puts it, and a paddle that never lets water through or behind it (at the
-largest stroke: tests/test_stability.py). Active absorption: tests/fluid/test_absorption.py.
+progressive wave height and period one wavelength from the paddle, and a paddle that never
+lets water through or behind it (at the largest stroke: tests/test_stability.py). Active
+absorption and the standing wave's node: tests/fluid/test_absorption.py.
 """
 import pytest
 
@@ -11,11 +11,11 @@ from coupling.flume import D, H, T, flume
 from coupling.plot import plot
 from coupling.spectra import sea_state
 from coupling.summary import summarize
-from coupling.waves import analyse, harmonics, node_position, phase
+from coupling.waves import analyse, phase
 from fluid.sea import Sea
 from fluid.wavemaker import LinearWave
 
-from .flumes import DX, L, RETURN, WAVE, check_paddle, run_flume
+from .flumes import DX, L, WAVE, check_paddle, run_flume
 
 pytestmark = pytest.mark.usefixtures("one_thread")       # the flumes hold 1,000-1,500 particles
 
@@ -67,24 +67,6 @@ def test_plot_of_the_flume_run(progressive, tmp_path):
     assert names[0] == "flume_p_t0.000s.png" and "flume_probes.png" in names and len(names) == 7, names
     for p in written:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000, p
-
-
-def test_standing_wave_node_lies_where_theory_puts_it(tmp_path):
-    """With the wall pressure extrapolated from the fluid (the default wall rule,
-    fluid/boundary.py) the node nearest the wall, fitted to the first-harmonic amplitude of
-    seven gauges 2 dx apart about 3L/4 over the last 6 periods, is within 0.75 dx (1 % of
-    L) of L/4 from the wall, as in linear theory; the a_1 left there is under 0.1 H.
-    With the paper's mean-density rule (eq. 11) it was -0.82 dx, toward the paddle, and
-    -1.5 dx in the paper's flume at dx = 0.02 m (docs/validation/standing_wave.md)."""
-    gauges = {f"n{k}": 0.75 * L + 2 * k * DX for k in range(-3, 4)}
-    periods = RETURN / T + 10
-    path = flume(tmp_path, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T, gauges=gauges, end="wall")
-    series, _, gap, _, dx = run_flume(path)
-    a1 = [harmonics(*series[name], T, 2, (periods - 6) * T)[1][0] for name in gauges]
-    x_node, rest = node_position(list(gauges.values()), a1)
-    assert abs(x_node - 0.75 * L) < 0.75 * dx, (x_node - 0.75 * L) / dx
-    assert rest < 0.1 * H, rest / H
-    check_paddle(gap, dx)
 
 
 @pytest.mark.slow
