@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import prange
 
-from .kernels import KERNELS
+from .kernels import KERNELS, SUPPORT
 from .particles import FLUID
 from .specialise import specialise
 
@@ -40,6 +40,7 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
     w_dx = kernel(dx, h)[0]
     w_0 = kernel(0.0, h)[0]
     cap = CAP * dx
+    r2max = (SUPPORT * h) ** 2
     for i in prange(x.size):
         ox = 0.0
         oz = 0.0
@@ -53,8 +54,10 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
                 j = nbr[i, s]
                 rx = x[i] - x[j]
                 rz = z[i] - z[j]
-                r = math.sqrt(rx * rx + rz * rz)
-                wij, f = kernel(r, h)
+                r2 = rx * rx + rz * rz
+                if r2 >= r2max:                         # in the row's skin, beyond the support
+                    continue
+                wij, f = kernel(math.sqrt(r2), h)
                 v = m[j] / rho[j]
                 gamma += v * wij
                 q = wij / w_dx
@@ -86,6 +89,7 @@ def shift_density_template(x, z, rho, m, kind, nbr, nn, h, sx, sz, drho):
     """drho: the density change of every fluid particle that its neighbours' and its own
     shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
     (boundary particles do not shift). Part: ``kernel``."""
+    r2max = (SUPPORT * h) ** 2
     for i in prange(x.size):
         d = 0.0
         if kind[i] == FLUID:
@@ -93,7 +97,10 @@ def shift_density_template(x, z, rho, m, kind, nbr, nn, h, sx, sz, drho):
                 j = nbr[i, s]
                 rx = x[i] - x[j]
                 rz = z[i] - z[j]
-                f = kernel(math.sqrt(rx * rx + rz * rz), h)[1]
+                r2 = rx * rx + rz * rz
+                if r2 >= r2max:
+                    continue
+                f = kernel(math.sqrt(r2), h)[1]
                 d += m[j] / rho[j] * f * ((sx[i] - sx[j]) * rx + (sz[i] - sz[j]) * rz)
             d *= rho[i]
         drho[i] = d

@@ -82,6 +82,7 @@ class DemWorld:
         self._spheres = []          # world sphere centres and radii of each block, for the start checks
         self._walls = {}            # name -> (points, [body ids])
         self._urdf = {}             # id(shape) -> URDF path
+        self._r_min = {}            # body id -> its smallest sphere radius (for max_overlap)
         self._state = State(*(np.zeros(0) for _ in State._fields))
         self._external = None
         self._contact_force = (np.zeros(0), np.zeros(0), np.zeros(0))
@@ -148,6 +149,7 @@ class DemWorld:
         self.names.append(name)
         self.shapes.append(shape)
         self._ids.append(body)
+        self._r_min[body] = float(np.min(shape.radii))
         self._sphere_sets().append((centres, shape.radii))
         self.density = np.append(self.density, density)
         self.mass = np.append(self.mass, m)
@@ -272,7 +274,7 @@ class DemWorld:
     def max_overlap(self):
         """Largest overlap in the last substep as a fraction of the smaller sphere
         radius of the two bodies in contact (walls count as the block's)."""
-        r_min = {body: float(np.min(shape.radii)) for body, shape in zip(self._ids, self.shapes)}
+        r_min = self._r_min
         worst = 0.0
         for c in pb.getContactPoints(physicsClientId=self._client):
             if c[8] < 0.0:

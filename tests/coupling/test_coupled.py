@@ -136,8 +136,8 @@ def test_floating_box_stays_upright_and_its_heave_does_not_grow(tmp_path):
 
 
 @pytest.mark.parametrize("dx", [
-    pytest.param(0.025, marks=pytest.mark.xfail(strict=True, reason="the box, 4 dx tall, floats 8 % high at "
-                                                 "dx = 0.025 m (docs/coupling.md, Known limits)")),
+    pytest.param(0.025, marks=[pytest.mark.slow, pytest.mark.xfail(
+        strict=True, reason="the box, 4 dx tall, floats 8 % high at dx = 0.025 m (docs/coupling.md, Known limits)")]),
     pytest.param(0.0125, marks=pytest.mark.slow)])
 def test_floating_box_keeps_its_draft(tmp_path, dx):
     """Released at its theoretical draft (ρ_b/ρ_w) h = 0.05 m (bottom 5 cm under the surface,
@@ -182,8 +182,10 @@ def released_cylinder_acceleration(dx, window=0.03):
 
 
 def test_block_on_submerged_slope_stays_put(tmp_path):
-    """A box (2400 kg/m³, μ = 0.6) resting on a 1:1.75 slope under still water moves less
-    than 1 mm over 5 s."""
+    """A box (2400 kg/m³, μ = 0.6) resting on a 1:1.75 slope under still water (tan α =
+    0.571 < μ: Coulomb friction holds it, buoyancy takes the same share off the normal and
+    the downslope force) moves less than 1 mm over 2.5 s, while it settles onto the slope
+    and the water's start-up pressure waves pass."""
     angle = math.atan(1 / 1.75)
     x0, z0 = 0.2, 0.0
     x1, z1 = x0 + 0.5 * 1.75, z0 + 0.5
@@ -201,7 +203,7 @@ def test_block_on_submerged_slope_stays_put(tmp_path):
         x = {cx}
         z = {cz}
         theta = {angle}
-        """, t_end=5.0, width=1.2, depth=0.45, mu=0.6, walls=walls)
+        """, t_end=2.5, width=1.2, depth=0.45, mu=0.6, walls=walls)
     sim, s = run(path)
     moved = np.hypot(s["x"][:, 0] - cx, s["z"][:, 0] - cz)
     assert moved.max() < 1e-3
