@@ -18,7 +18,7 @@ def absorbing(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def reflecting(tmp_path_factory):
-    return wall_flume(tmp_path_factory.mktemp("reflecting"), False, RETURN / T + 6)
+    return wall_flume(tmp_path_factory.mktemp("reflecting"), False, RETURN / T + 4)
 
 
 def window_heights(series, name, t_end):
@@ -29,10 +29,11 @@ def window_heights(series, name, t_end):
 def test_absorption_keeps_the_standing_wave_steady_and_a_plain_paddle_lets_it_grow(absorbing, reflecting):
     """At the antinode, wave heights in 2T windows from the return of the reflected wave:
     with absorption they stay within 10 % of each other over 10 periods; without it they
-    grow by more than half within 6 periods (the paddle re-reflects the wave in phase)."""
+    grow by more than half within 4 periods (the paddle re-reflects the wave in phase, adding
+    up to 2H a round trip: 3.1 H and 4.2 H measured in the two windows, 2H with absorption)."""
     on = window_heights(absorbing[0], "antinode", RETURN + 10 * T)
-    off = window_heights(reflecting[0], "antinode", RETURN + 6 * T)
-    assert on.size == 5 and off.size == 3
+    off = window_heights(reflecting[0], "antinode", RETURN + 4 * T)
+    assert on.size == 5 and off.size == 2
     assert on.max() / on.min() < 1.10, on / H
     assert off[-1] / on[0] > 1.5, off / H
     check_paddle(absorbing[2], absorbing[4])
