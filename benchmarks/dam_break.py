@@ -17,6 +17,7 @@ import numpy as np  # noqa: E402
 
 from coupling.runner import Simulation  # noqa: E402
 from coupling.scene import load_scene  # noqa: E402
+from fluid.errors import Unstable  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "dam_break.toml"
@@ -33,27 +34,34 @@ def run(scheme, correction, dx):
     front = next(p for p in sim.probes if p.kind == "front")
     t_end = 5.4 / math.sqrt(2 * g / a)
     t, x = [0.0], [front.sample(sim.fluid)]
-    start = time.perf_counter()
-    while sim.t < t_end:
-        sim.step()
-        if sim.fluid.steps % 10 == 0:
-            t.append(sim.t)
-            x.append(front.sample(sim.fluid))
+    start, failed = time.perf_counter(), None
+    try:
+        while sim.t < t_end:
+            sim.step()
+            if sim.fluid.steps % 10 == 0:
+                t.append(sim.t)
+                x.append(front.sample(sim.fluid))
+    except Unstable as err:               # a result too: the row says where and why
+        failed = str(err)
     wall = time.perf_counter() - start
-    return np.array(t) * math.sqrt(2 * g / a), np.array(x) / a, wall, sim.fluid.steps, sim.fluid.n_fluid
+    return np.array(t) * math.sqrt(2 * g / a), np.array(x) / a, wall, sim.fluid.steps, sim.fluid.n_fluid, failed
 
 
 def main():
-    rows, fig = [], plt.figure(figsize=(6, 4.5))
+    rows, unstable, fig = [], [], plt.figure(figsize=(6, 4.5))
     plt.plot(T_EXP, Z_EXP, "ks", label="Martin & Moyce (1952)")
     for scheme, correction, dx in VARIANTS:
-        T, Z, wall, steps, n = run(scheme, correction, dx)
+        T, Z, wall, steps, n, failed = run(scheme, correction, dx)
+        label = f"{scheme} + {correction}, dx = {dx:g}"
+        if failed:
+            unstable.append(f"- {label}: went unstable at T = {T[-1]:.2f} ({failed}).")
+            continue
         zs = np.interp(T_EXP, T, Z)
         w = (T >= 1.5) & (T <= 3.0)
         we = (T_EXP >= 1.5) & (T_EXP <= 3.0)
         speed, speed_exp = np.polyfit(T[w], Z[w], 1)[0], np.polyfit(T_EXP[we], Z_EXP[we], 1)[0]
         early = T_EXP <= 3.0
-        rows.append((f"{scheme} + {correction}, dx = {dx:g}", zs, speed / speed_exp - 1,
+        rows.append((label, zs, speed / speed_exp - 1,
                      np.max(np.abs(zs[early] / Z_EXP[early] - 1)), wall, steps, n))
         plt.plot(T, Z, "-" if dx == 0.01 else "--", label=f"{scheme} + {correction}, dx = {dx:g} m")
     plt.xlabel("T = t √(2g/a)")
@@ -78,6 +86,8 @@ def main():
               "wall s (2 threads) | steps | fluid particles |", "|---|---|---|---|---|---|"]
     for label, zs, ds, dz, wall, steps, n in rows:
         lines.append(f"| {label} | {ds:+.1%} | {dz:.1%} | {wall:.1f} | {steps} | {n} |")
+    if unstable:
+        lines += ["", "Runs that stopped (the solver's diagnosis):", "", *unstable]
     lines += ["", "The test suite holds the front speed within 10 % and Z within 15 % for T ≤ 3 at dx = 0.0125 m "
               "(tests/fluid/test_dam_break.py). SPH fronts lead the experiment early on, as PySPH's do "
               "(../references.md §3): the experiment's gate took time to lift.", ""]
