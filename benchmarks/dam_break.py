@@ -54,7 +54,8 @@ def main():
         T, Z, wall, steps, n, failed = run(scheme, correction, dx)
         label = f"{scheme} + {correction}, dx = {dx:g}"
         if failed:
-            unstable.append(f"- {label}: went unstable at T = {T[-1]:.2f} ({failed}).")
+            # "particle #984" would read as an issue reference on the page
+            unstable.append(f"- {label}: went unstable at T = {T[-1]:.2f} ({failed.replace('#', 'no. ')}).")
             continue
         zs = np.interp(T_EXP, T, Z)
         w = (T >= 1.5) & (T <= 3.0)
