@@ -64,7 +64,7 @@ def main():
         early = T_EXP <= 3.0
         rows.append((label, zs, speed / speed_exp - 1,
                      np.max(np.abs(zs[early] / Z_EXP[early] - 1)), wall, steps, n))
-        plt.plot(T, Z, "-" if dx == 0.01 else "--", label=f"{scheme} + {correction}, dx = {dx:g} m")
+        plt.plot(T, Z, "-" if dx == 0.01 else "--", label=f"{label} m")
     plt.xlabel("T = t √(2g/a)")
     plt.ylabel("Z = x / a")
     plt.legend()

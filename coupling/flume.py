@@ -70,11 +70,12 @@ def flume(folder, *, d, H, T, dx, length, t_end, gauges, end="wall", absorption=
     return path
 
 
-def standing_flume(folder, *, dx, t_end, absorption=True, fluid=None, name="flume"):
-    """The test wave's flume, one wavelength long, closed by a wall; gauges "antinode" at
-    L/2 and "node" at 3L/4."""
+def standing_flume(folder, *, dx, t_end, absorption=True, fluid=None, name="flume", gauges=None):
+    """The test wave's flume, one wavelength long, closed by a wall; ``gauges`` {name: x},
+    by default "antinode" at L/2 and "node" at 3L/4."""
     L = LinearWave(H, T, D).L
-    return flume(folder, d=D, H=H, T=T, dx=dx, length=L, t_end=t_end, gauges={"antinode": 0.5 * L, "node": 0.75 * L},
+    gauges = gauges or {"antinode": 0.5 * L, "node": 0.75 * L}
+    return flume(folder, d=D, H=H, T=T, dx=dx, length=L, t_end=t_end, gauges=gauges,
                  end="wall", absorption=absorption, fluid=fluid, name=name)
 
 

@@ -3,18 +3,21 @@ at coarse spacing until the first waves have struck the crown wall: still water 
 arrive, a wave of the design height at the toe, water on the crown wall, and armour that stays
 on the slope. cases/breakwater.toml (the paper's flume) for a few steps."""
 import math
+from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
 from coupling.cli import main
+from coupling.scene import design_wave, load_scene
 from fluid.wavemaker import LinearWave
 
-QUICK = "cases/breakwater_quick.toml"
+QUICK = str(Path(__file__).resolve().parents[2] / "cases" / "breakwater_quick.toml")
 DX, T_END = 0.04, 5.2            # at dx = 0.04 m the first wave reaches the crown wall at 4.7-4.8 s
-H, T, D, RHO, G = 0.14, 1.2, 0.4, 1000.0, 9.81
-PADDLE, CROWN = 5.1, 8.85        # the quick case's piston face and the crown wall's front face (m)
+SCENE = load_scene(QUICK)
+(H, T), D, PADDLE = design_wave(SCENE["wavemaker"]), SCENE["wavemaker"]["depth"], SCENE["wavemaker"]["x0"]
+RHO, G = SCENE["fluid"]["rho0"], SCENE["run"]["gravity"]
 SLOPE = math.atan2(0.4, 0.7)
 
 
@@ -60,8 +63,8 @@ def test_the_first_waves_reach_the_armour_and_the_crown_wall(quick):
     swing = RHO * G * H * math.cosh(k * (D + attrs["z"])) / math.cosh(k * D)
     last = t > T_END - T
     assert np.ptp(p[last]) > 0.5 * swing, (np.ptp(p[last]), swing)
-    t8, p8, _ = probes["p8"]
-    assert np.max(p8[t8 > first_arrival(CROWN)]) > 0.0
+    t8, p8, a8 = probes["p8"]
+    assert np.max(p8[t8 > first_arrival(a8["x"])]) > 0.0
 
 
 def test_the_armour_stays_on_the_slope(quick):

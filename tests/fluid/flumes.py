@@ -5,7 +5,7 @@ with the [fluid] defaults. Every run checks, after every step, that no fluid par
 reaches the paddle's first row of particles (dx/2 behind its face)."""
 import numpy as np
 
-from coupling.flume import D, H, T, flume, return_time
+from coupling.flume import D, H, T, return_time, standing_flume
 from coupling.runner import run
 from coupling.scene import load_scene
 from coupling.waves import read_gauges
@@ -55,9 +55,8 @@ NODE_GAUGES = {f"n{k}": 0.75 * L + 2 * k * DX for k in range(-3, 4)}
 def wall_flume(folder, absorption, periods):
     """One wavelength of flume closed by a vertical wall (a resonant length: with a plain
     paddle the re-reflected wave adds in phase); gauges at the antinode L/2 and NODE_GAUGES."""
-    gauges = {"antinode": 0.5 * L, **NODE_GAUGES}
-    return run_flume(flume(folder, d=D, H=H, T=T, dx=DX, length=L, t_end=periods * T, gauges=gauges,
-                           end="wall", absorption=absorption))
+    return run_flume(standing_flume(folder, dx=DX, t_end=periods * T, absorption=absorption,
+                                    gauges={"antinode": 0.5 * L, **NODE_GAUGES}))
 
 
 RETURN = return_time(WAVE, L)
