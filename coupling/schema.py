@@ -57,6 +57,11 @@ SCHEMA = {
         "shifting": Key(float, 1.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017; fluid/shifting.py), "
                         "its displacement carried in the continuity equation: 0 off, 1 their value; keeps the "
                         "particles evenly spread under breaking waves", low=0.0),
+        "viscosity": Key(float, 0.0, "m²/s", "laminar kinematic viscosity ν (Lo & Shao 2002; fluid/viscosity.py); "
+                         "water's is 1.0e-6 at 20 °C; 0 means no viscous term is computed", low=0.0),
+        "turbulence": Key(str, "none", "", "sps: the sub-particle-scale eddy viscosity and stress of Dalrymple & "
+                          "Rogers 2006 (Smagorinsky C_s = 0.12, C_I = 0.0066, filter width dx; fluid/viscosity.py); "
+                          "none: not computed", ("none", "sps")),
         "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α of the paper's rule (eq. 11)", positive=True),
         "wall_rule": Key(str, "extrapolated", "", "pressure of the wall particles: extrapolated: the fluid's pressure "
                          "interpolated to them plus the step that gravity and the wall's own acceleration give, not "

@@ -2,8 +2,9 @@
 
 For a BODY particle k the force is the sum over its fluid neighbours i of the fluid-
 boundary pair term with the sign turned, F_k = −Σ_i m_i s_ik ∇_iW_ik: the same pair
-function, evaluated with the same arguments, as in the rates kernel, so that the force
-on the bodies and the force the bodies exert on the fluid cancel to round-off.
+function, evaluated with the same arguments, as in the rates kernel (and the laminar
+viscous term's, where the scene has it), so that the force on the bodies and the force the
+bodies exert on the fluid cancel to round-off.
 """
 import math
 
@@ -11,14 +12,15 @@ from numba import prange
 
 from .kernels import KERNELS
 from .particles import BODY, FLUID
-from .rates import SCHEMES
+from .rates import SCHEMES, laminar_coefficient
 from .specialise import specialise
 
 
 def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, fz):
     """fx, fz: the fluid's force on every BODY particle (0 for the others), N per metre.
-    Parts: ``kernel``, ``pair_wall``."""
+    Parts: ``kernel``, ``pair_wall``, the constant ``laminar``."""
     h = prm.h
+    eta2 = 0.01 * h * h
     for k in prange(x.size):
         sx = 0.0
         sz = 0.0
@@ -29,13 +31,18 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, f
                     continue
                 dx = x[i] - x[k]
                 dz = z[i] - z[k]
-                r = math.sqrt(dx * dx + dz * dz)
+                r2 = dx * dx + dz * dz
+                r = math.sqrt(r2)
                 wik, f = kernel(r, h)
                 if f == 0.0:
                     continue
                 sik, vx, vz = pair_wall(i, k, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
                 sx -= m[i] * sik * f * dx
                 sz -= m[i] * sik * f * dz
+                if laminar:
+                    c = laminar_coefficient(i, k, f, r2, rho, m, eta2, prm)
+                    sx -= m[i] * c * (u[i] - u[k])
+                    sz -= m[i] * c * (w[i] - w[k])
         fx[k] = sx
         fz[k] = sz
 
@@ -43,10 +50,10 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, f
 _BUILT = {}
 
 
-def build_body_forces(scheme: str, kernel: str):
-    """The body-force kernel specialised for (scheme, kernel), compiled once."""
-    key = (scheme, kernel)
+def build_body_forces(scheme: str, kernel: str, laminar: bool = False):
+    """The body-force kernel specialised for (scheme, kernel) and the laminar term, compiled once."""
+    key = (scheme, kernel) + (("laminar",) if laminar else ())
     if key not in _BUILT:
         _BUILT[key] = specialise(body_force_template, "_".join(key), kernel=KERNELS[kernel],
-                                 pair_wall=SCHEMES[scheme]["pair_wall"])
+                                 pair_wall=SCHEMES[scheme]["pair_wall"], laminar=laminar)
     return _BUILT[key]

@@ -25,6 +25,8 @@ class FluidConfig:
     alpha: float
     delta: float
     shifting: float
+    viscosity: float
+    turbulence: str
     wall_rule: str
     wall_alpha: float
     layers: int

@@ -28,8 +28,9 @@ class PairParams(NamedTuple):
     """The constants the pair functions read: smoothing length h (m), sound speed c0 (m/s),
     rest density ρ0 (kg/m³), gravity g (m/s²), Tait stiffness B (Pa), artificial viscosity α
     and density diffusion δ (classic scheme), the CSPM guard's det L bounds, the Riemann
-    dissipation floor β_min, and extrapolated (1.0 with the extrapolated wall rule: the wall
-    pair carries the Riemann term against the wall's normal)."""
+    dissipation floor β_min, extrapolated (1.0 with the extrapolated wall rule: the wall
+    pair carries the Riemann term against the wall's normal) and the laminar kinematic
+    viscosity ν (m²/s, fluid/viscosity.py)."""
 
     h: float
     c0: float
@@ -42,6 +43,7 @@ class PairParams(NamedTuple):
     det_hi: float
     beta_min: float
     extrapolated: float
+    nu: float = 0.0
 
 
 @njit(cache=True, inline="always")
@@ -119,6 +121,13 @@ def viscosity(i, j, dx, dz, r, u, w, rho, m, prm):
 
 
 @njit(cache=True, inline="always")
+def laminar_coefficient(i, j, f, r2, rho, m, eta2, prm):
+    """The laminar term of Lo & Shao 2002 (fluid/viscosity.py), a_i += c u_ij with
+    c = m_j 4ν (x_ij·∇_iW)/((ρ_i + ρ_j)(r² + η²)), x_ij·∇_iW = F r²."""
+    return m[j] * 4.0 * prm.nu * f * r2 / ((rho[i] + rho[j]) * (r2 + eta2))
+
+
+@njit(cache=True, inline="always")
 def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Standard WCSPH (paper eq. 6-7) with Monaghan's artificial viscosity:
     momentum −m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W, continuity ρ_i V_j u_ij·∇W."""
@@ -174,16 +183,21 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
             ixx * sxx + ixz * szx + izx * sxz + izz * szz)
 
 
-def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, az, abx, abz):
+def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, drho, ax, az, abx, abz):
     """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
     particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
     coupler's force balance compares with the force on the bodies).
     Parts: ``kernel``, ``pair_fluid`` (fluid-fluid), ``pair_wall`` (fluid-boundary),
-    ``finish`` (the correction of the fluid-fluid sums). Boundary pairs keep the plain
-    gradient (paper eq. 10), so that their forces are pairwise equal and opposite."""
+    ``finish`` (the correction of the fluid-fluid sums), and the constants ``laminar`` (the
+    laminar viscous term, prm.nu) and ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of
+    every particle; fluid/viscosity.py). Boundary pairs keep the plain gradient (paper
+    eq. 10), so that their forces are pairwise equal and opposite; the viscous terms are
+    not corrected (they are not gradients)."""
     h = prm.h
     r2max = (SUPPORT * h) ** 2
+    eta2 = 0.01 * h * h
+    txx, txz, tzz = tau
     for i in prange(x.size):
         fluid_i = kind[i] == FLUID
         axx = 0.0
@@ -200,6 +214,8 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
         lxz = 0.0
         lzx = 0.0
         lzz = 0.0
+        vxx = 0.0                                    # the viscous terms, uncorrected
+        vzz = 0.0
         for k in range(nn[i]):
             j = nbr[i, k]
             fluid_j = kind[j] == FLUID
@@ -220,6 +236,14 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
                 s, vx, vz = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
                 axx += s * gx
                 azz += s * gz
+                if sps:
+                    ri = 1.0 / rho[i]
+                    rj = 1.0 / rho[j]
+                    kxx = m[j] * (txx[i] * ri + txx[j] * rj)
+                    kxz = m[j] * (txz[i] * ri + txz[j] * rj)
+                    kzz = m[j] * (tzz[i] * ri + tzz[j] * rj)
+                    vxx += kxx * gx + kxz * gz
+                    vzz += kxz * gx + kzz * gz
             else:
                 s, vx, vz = pair_wall(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
                 bxx += s * gx
@@ -227,6 +251,13 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
                 if kind[j] == BODY:
                     cxx += s * gx
                     czz += s * gz
+            if laminar and fluid_i:
+                c = laminar_coefficient(i, j, f, r2, rho, m, eta2, prm)
+                vxx += c * (u[i] - u[j])
+                vzz += c * (w[i] - w[j])
+                if kind[j] == BODY:
+                    cxx += c * (u[i] - u[j])
+                    czz += c * (w[i] - w[j])
             sxx += gx * vx
             sxz += gx * vz
             szx += gz * vx
@@ -238,8 +269,8 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, drho, ax, 
             lzz -= vj * gz * dz
         if fluid_i:
             a_x, a_z, d = finish(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm)
-            ax[i] = a_x + bxx
-            az[i] = a_z + bzz - prm.g
+            ax[i] = a_x + bxx + vxx
+            az[i] = a_z + bzz + vzz - prm.g
             drho[i] = d
         else:
             drho[i] = sxx + szz
@@ -255,10 +286,11 @@ CORRECTIONS = {"cspm": finish_cspm, "none": finish_plain}
 _BUILT = {}
 
 
-def build_rates(scheme: str, correction: str, kernel: str):
-    """The rates kernel specialised for (scheme, correction, kernel), compiled once."""
-    key = (scheme, correction, kernel)
+def build_rates(scheme: str, correction: str, kernel: str, laminar: bool = False, sps: bool = False):
+    """The rates kernel specialised for (scheme, correction, kernel) and the viscous terms
+    asked for (a kernel without them has no trace of them), compiled once."""
+    key = (scheme, correction, kernel) + (("laminar",) if laminar else ()) + (("sps",) if sps else ())
     if key not in _BUILT:
         _BUILT[key] = specialise(rates_template, "_".join(key), kernel=KERNELS[kernel],
-                                 finish=CORRECTIONS[correction], **SCHEMES[scheme])
+                                 finish=CORRECTIONS[correction], laminar=laminar, sps=sps, **SCHEMES[scheme])
     return _BUILT[key]

@@ -6,7 +6,7 @@ from dataclasses import fields
 
 import numpy as np
 
-from . import boundary, eos, geometry, health, integrate, rates
+from . import boundary, eos, geometry, health, integrate, rates, viscosity
 from .body_forces import build_body_forces
 from .config import FluidConfig
 from .errors import Unstable
@@ -48,10 +48,13 @@ class FluidSolver:
         self.search = NeighbourSearch(self.domain, self.particles.n, self.h, c.dx, c.skin * SUPPORT * self.h)
         self.prm = rates.PairParams(h=self.h, c0=self.c0, rho0=c.rho0, g=c.gravity, b=self.b, alpha=c.alpha,
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
-                                    extrapolated=float(self._extrapolate is not None))
-        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel)
-        self._body_forces = build_body_forces(c.scheme, c.kernel) if self.moving else None
+                                    extrapolated=float(self._extrapolate is not None), nu=c.viscosity)
+        laminar, sps = c.viscosity > 0.0, c.turbulence == "sps"
+        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps)
+        self._body_forces = build_body_forces(c.scheme, c.kernel, laminar) if self.moving else None
         n = self.particles.n
+        self._sps = viscosity.build_sps(c.kernel) if sps else None
+        self.tau = tuple(np.zeros(n if sps else 0) for _ in range(3))   # SPS stress τ/ρ (xx, xz, zz)
         self.shifting = Shifting(c.shifting, c.kernel, n) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
@@ -172,8 +175,10 @@ class FluidSolver:
 
     def _evaluate_rates(self):
         P, s = self.particles, self.search
-        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.drho, self.ax,
-                    self.az, self.abx, self.abz)
+        if self._sps is not None:
+            self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, *self.tau)
+        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.tau,
+                    self.drho, self.ax, self.az, self.abx, self.abz)
 
     def step(self) -> float:
         """Advance one time step (integrate.py); returns dt. Raises Unstable (fluid/errors.py)."""

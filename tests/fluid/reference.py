@@ -62,10 +62,35 @@ def extrapolated_wall(rho, m, kind, x, z, ax, az, h, g, rho0, b, kern):
     return p, rho, nx, nz
 
 
+def sps_stress(x, z, u, w, rho, m, kind, h, width, kern):
+    """τ/ρ of every fluid particle by Dalrymple & Rogers 2006 (fluid/viscosity.py): the
+    velocity gradient G_ab = Σ_j V_j (u_a,j − u_a,i) ∂_bW_ij over every particle within 2h,
+    S = (G + Gᵀ)/2, |S| = √(2 S:S), ν_t = (0.12 Δ)² |S|,
+    τ/ρ = ν_t (2S − ⅔ tr S I) − ⅔ 0.0066 Δ² |S|² I. Returns (xx, xz, zz)."""
+    tau = np.zeros((3, x.size))
+    for i in np.flatnonzero(kind == 0):
+        rx, rz = x[i] - x, z[i] - z
+        r = np.hypot(rx, rz)
+        near = (r < 2 * h) & (r > 0)
+        grad = kern(r[near], h)[1] / r[near] * np.array([rx[near], rz[near]])   # ∇_i W_ij
+        vol = m[near] / rho[near]
+        dv = np.array([u[near] - u[i], w[near] - w[i]])
+        G = (vol * dv) @ grad.T                                                  # G_ab = Σ V Δu_a ∂_b W
+        S = 0.5 * (G + G.T)
+        mag = np.sqrt(2 * (S * S).sum())
+        t = (0.12 * width) ** 2 * mag * (2 * S - 2 / 3 * np.trace(S) * np.eye(2)) \
+            - 2 / 3 * 0.0066 * width**2 * mag**2 * np.eye(2)
+        tau[:, i] = t[0, 0], t[0, 1], t[1, 1]
+    return tau
+
+
 def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,
-          normals=None):
+          normals=None, nu=0.0, tau=None):
     """``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
-    extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0."""
+    extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0.
+    ``nu``: the laminar term m_j 4ν (x_ij·∇_iW)/((ρ_i + ρ_j)(r² + 0.01h²)) u_ij over every
+    neighbour of a fluid particle; ``tau``: the SPS stress (xx, xz, zz)/ρ, adding
+    m_j (τ_i/ρ_i² + τ_j/ρ_j²)·∇_iW over its fluid neighbours (fluid/viscosity.py)."""
     n = x.size
     drho, ax, az, abx, abz = (np.zeros(n) for _ in range(5))
     for i in range(n):
@@ -122,6 +147,19 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
         if kind[i] == 0:
             ax[i], az[i] = Minv @ A + Bw
             az[i] -= g
+            xg = (np.array([dx[j], dz[j]]) * grad).sum(0)           # x_ij·∇_iW
+            lam = m[j] * 4 * nu * xg / ((rho[i] + rho[j]) * (r**2 + 0.01 * h * h)) * uij
+            visc = lam.sum(1)
+            abx[i] += np.where(kind[j] == 3, lam[0], 0.0).sum()
+            abz[i] += np.where(kind[j] == 3, lam[1], 0.0).sum()
+            if tau is not None:
+                ti = np.array([[tau[0][i], tau[1][i]], [tau[1][i], tau[2][i]]]) / rho[i]
+                for jj, gj, fj in zip(j, grad.T, fluid_j):
+                    if fj:
+                        tj = np.array([[tau[0][jj], tau[1][jj]], [tau[1][jj], tau[2][jj]]]) / rho[jj]
+                        visc = visc + m[jj] * (ti + tj) @ gj
+            ax[i] += visc[0]
+            az[i] += visc[1]
             drho[i] = np.trace(Minv @ S)
         else:
             drho[i] = np.trace(S)

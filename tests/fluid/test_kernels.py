@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fluid import boundary, eos, rates
+from fluid import boundary, eos, rates, viscosity
 from fluid.kernels import cubic_spline, wendland_c2
 from fluid.neighbours import NeighbourSearch
 from fluid.shifting import build_shift
@@ -82,16 +82,21 @@ def test_skin_keeps_the_table_until_a_particle_has_moved_half_of_it():
     assert s.builds == 2
 
 
-CASES = [("riemann", 0.2, "cspm", "cubic", "mean"), ("riemann", 0.0, "none", "cubic", "mean"),
-         ("riemann", 1.0, "none", "wendland", "mean"), ("classic", 0.2, "none", "cubic", "mean"),
-         ("classic", 0.2, "cspm", "wendland", "mean"), ("riemann", 0.0, "none", "wendland", "extrapolated"),
-         ("classic", 0.2, "none", "cubic", "extrapolated")]
+CASES = [("riemann", 0.2, "cspm", "cubic", "mean", 0.0, False), ("riemann", 0.0, "none", "cubic", "mean", 0.0, False),
+         ("riemann", 1.0, "none", "wendland", "mean", 0.0, False), ("classic", 0.2, "none", "cubic", "mean", 0.0, False),
+         ("classic", 0.2, "cspm", "wendland", "mean", 0.0, False),
+         ("riemann", 0.0, "none", "wendland", "extrapolated", 0.0, False),
+         ("classic", 0.2, "none", "cubic", "extrapolated", 0.0, False),
+         ("riemann", 0.0, "none", "wendland", "extrapolated", 1e-3, False),
+         ("riemann", 0.0, "cspm", "wendland", "extrapolated", 1e-3, True),
+         ("classic", 0.2, "none", "cubic", "mean", 0.0, True)]
 
 
-@pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule", CASES)
-def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule):
-    """Wall pressure (and, for the extrapolated rule, the walls' density and normals) and the
-    rates of every particle as their O(N²) twins give them, to round-off."""
+@pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule,nu,sps", CASES)
+def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule, nu, sps):
+    """Wall pressure (and, for the extrapolated rule, the walls' density and normals), the SPS
+    stress and the rates of every particle (with the laminar and SPS terms where asked) as
+    their O(N²) twins give them, to round-off."""
     extrapolated = wall_rule == "extrapolated"
     x, z, u, w, rho, m, kind, dx = _layout(7, rows=3 if extrapolated else 1)
     h, c0, rho0, g, alpha, delta = 1.3 * dx, 20.0, 1000.0, 9.81, 0.05, 0.1
@@ -122,12 +127,20 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
                          reference.wall_pressure(rho, kind, x, z, h, rho0, b, 1.0002))
     np.testing.assert_allclose(p, p_ref, rtol=1e-12, atol=1e-9)
     prm = rates.PairParams(h=h, c0=c0, rho0=rho0, g=g, b=b, alpha=alpha, delta=delta, det_lo=0.3, det_hi=0.6,
-                           beta_min=beta_min, extrapolated=float(extrapolated))
+                           beta_min=beta_min, extrapolated=float(extrapolated), nu=nu)
+    tau = tuple(np.zeros(x.size if sps else 0) for _ in range(3))
+    tau_ref = None
+    if sps:
+        u, w = 30 * u, 30 * w                    # so that the SPS term is not lost beside the pressure's
+        viscosity.build_sps(kernel)(x, z, u, w, rho, m, kind, s.nbr, s.nn, h, dx, *tau)
+        tau_ref = reference.sps_stress(x, z, u, w, rho, m, kind, h, dx, kern)
+        for fast, slow in zip(tau, tau_ref):
+            np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-12 * np.abs(tau_ref).max())
     drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
-    rates.build_rates(scheme, correction, kernel)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, drho, ax,
-                                                  az, abx, abz)
+    rates.build_rates(scheme, correction, kernel, nu > 0, sps)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn,
+                                                               prm, tau, drho, ax, az, abx, abz)
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
-                          correction == "cspm", kern, normals)
+                          correction == "cspm", kern, normals, nu, tau_ref)
     assert np.abs(ref[3]).max() > 0                           # the layout has fluid-body pairs
     for fast, slow in zip((drho, ax, az, abx, abz), ref):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
