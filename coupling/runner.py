@@ -1,5 +1,6 @@
 """The time loop: step what the scene asks for, sample probes and bodies, write frames and
 checkpoints, report progress, stop cleanly on SIGINT and SIGTERM."""
+import math
 import signal
 import sys
 import time
@@ -72,11 +73,12 @@ class Simulation:
             return self.coupler.names
         return self.solids.names if self.solids else []
 
-    def step(self):
+    def step(self, until=math.inf):
+        """One step, shortened where needed so as not to pass the time ``until``; returns dt."""
         if self.fluid is not None:
-            dt = self.fluid.step()
+            dt = self.fluid.step(until - self.t)
         else:
-            dt = self.solids.dt
+            dt = min(self.solids.dt, until - self.t)
             self.solids.step(dt)
         self.t += dt
         self.steps += 1
@@ -212,7 +214,7 @@ def _loop(sim, scene, out_path, progress, every, saved, observe):
         eps = 1 - 1e-12
         try:
             while sim.t < t_end * eps:
-                dt = sim.step()
+                dt = sim.step(t_end)           # the last step ends on t_end
                 if observe is not None:
                     observe(sim)
                 out.log_step(sim.steps, sim.t, dt, time.perf_counter() - start)

@@ -175,12 +175,13 @@ class FluidSolver:
         self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.drho, self.ax,
                     self.az, self.abx, self.abz)
 
-    def step(self) -> float:
-        """Advance one time step (integrate.py); returns dt. Raises Unstable (fluid/errors.py)."""
+    def step(self, limit: float = math.inf) -> float:
+        """Advance one time step (integrate.py), at most ``limit`` long; returns dt. Raises
+        Unstable (fluid/errors.py)."""
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)
-        dt = integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
-                                 self.config.force_factor)
+        dt = min(integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
+                                     self.config.force_factor), limit)
         u0, w0 = self.saved
         integrate.open_step(P.x, P.z, P.u, P.w, P.rho, P.kind, u0, w0, self.drho, self.ax, self.az, dt)
         self.move_boundaries(self.t + 0.5 * dt)

@@ -22,8 +22,13 @@ from .shapes import Shape, rotate
 State = namedtuple("State", "x z theta u w omega")
 """Block state arrays, one entry per block in the order they were added."""
 
-DT_FRACTION = 1.0 / 20.0
-"""DEM step as a fraction of the shortest contact time pi sqrt(m_min / k_n)."""
+DT_FRACTION = 1.0 / 10.0
+"""Largest DEM step as a fraction of the shortest contact time pi sqrt(m_min / k_n)."""
+
+DAMPING_ROOM = 0.8
+"""Largest DEM step as a fraction of c_n / k_n: pybullet's backward Euler damps by about
+gamma k_n h (gamma 1.1-1.3), which the damping correction takes off c_n; this keeps it
+under c_n, so that the law's restitution is still reached (docs/solids.md)."""
 
 PLANE_TOL = 1e-12
 """Out-of-plane drift (m, rad, m/s, rad/s) above which a block is put back in the plane."""
@@ -188,9 +193,11 @@ class DemWorld:
     # ---------------------------------------------------------------- stepping
     @property
     def dt(self):
-        """Largest DEM step: dt = (1/20) pi sqrt(m_min / k_n) (see ``lightest_pair``)."""
+        """Largest DEM step: dt = min((1/10) pi sqrt(m_min / k_n), 0.8 c_n / k_n)
+        (see ``lightest_pair``, DT_FRACTION and DAMPING_ROOM)."""
         if self._dt is None:
-            self._dt = DT_FRACTION * np.pi * np.sqrt(self.lightest_pair() / self.contact.kn)
+            c = self.contact
+            self._dt = min(DT_FRACTION * np.pi * np.sqrt(self.lightest_pair() / c.kn), DAMPING_ROOM * c.cn / c.kn)
         return self._dt
 
     def lightest_pair(self):

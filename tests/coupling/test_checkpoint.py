@@ -34,8 +34,8 @@ dump, stop_at, kill_at, argv = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), 
 step, close, put = runner.Simulation.step, runner.Simulation.close, checkpoint._put
 writes = []
 
-def stepping(sim):                      # SIGINT to itself after step stop_at
-    dt = step(sim)
+def stepping(sim, *until):              # SIGINT to itself after step stop_at
+    dt = step(sim, *until)
     if sim.steps == stop_at:
         os.kill(os.getpid(), signal.SIGINT)
     return dt

@@ -41,10 +41,11 @@ def force_duration(velocity, v_in, h):
     return np.count_nonzero(np.diff(np.r_[v_in, velocity])) * h
 
 
-@pytest.mark.parametrize("e", [0.3, 0.5, 0.7])
+@pytest.mark.parametrize("e", [0.3, 0.5, 0.7, 0.9])
 def test_wall_rebound_matches_no_tension_law(e):
-    """Rebound within 3 % of e at the default DEM step; the largest overlap within
-    3 % of the 1 % of R the law was built for."""
+    """Rebound within 3 % of e at the default DEM step (for e = 0.9 the step is set by the
+    damping, DemWorld.dt); the largest overlap within 3 % of the 1 % of R the law was
+    built for."""
     law = law_for(e)
     assert law.restitution(M) == pytest.approx(e, rel=1e-9)
     _, w, z = wall_impact(law)

@@ -13,9 +13,9 @@ SLOPE = np.arctan(1 / 1.75)
 BLOCK = shapes.box(0.04, 0.02, spacing=0.004)
 
 
-def on_slope(mu, t_end, t_fit=None):
-    """Box resting on the slope (bottom face on it) from rest; returns times and the
-    distance travelled down the slope."""
+def on_slope(mu, t_end, dt=None):
+    """Box resting on the slope (bottom face on it) from rest, stepped by dt (default: one
+    DEM step per call); returns times and the distance travelled down the slope."""
     m = BLOCK.mass(RHO)
     law = ContactLaw.from_restitution(0.5, overlap=0.01, radius=BLOCK.radii[0], mass=m, mu=mu)
     tangent = np.array([np.cos(SLOPE), np.sin(SLOPE)])
@@ -24,7 +24,7 @@ def on_slope(mu, t_end, t_fit=None):
     with DemWorld(law) as world:
         world.add_wall("slope", [(0.0, 0.0), (1.75 * 0.4, 0.4)])
         world.add_block("b", BLOCK, RHO, (start[0], start[1], SLOPE))
-        dt = world.dt
+        dt = dt or world.dt
         t, s = [], []
         for i in range(int(round(t_end / dt))):
             world.step(dt)
@@ -39,6 +39,14 @@ def test_block_sticks_for_mu_above_tan_slope():
     """mu = 0.6 > 0.5714: displacement below 0.1 mm over 2 s."""
     _, s = on_slope(0.6, 2.0)
     assert np.max(np.abs(s)) < 1e-4
+
+
+def test_block_rests_for_5_s_when_stepped_as_the_coupler_does():
+    """mu = 0.6, stepped by 2e-4 s as in the coupled breakwater at dx = 0.01 m (each call
+    several DEM substeps): Coulomb friction holds the block, so it moves less than 1 mm in
+    5 s, the coupler's own slope test's bound."""
+    _, s = on_slope(0.6, 5.0, dt=2e-4)
+    assert np.max(np.abs(s)) < 1e-3
 
 
 def test_block_slides_for_mu_below_tan_slope():
