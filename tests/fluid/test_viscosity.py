@@ -1,12 +1,12 @@
 """Viscosity and the SPS turbulence model (fluid/viscosity.py): the stress of a linear shear
-against Dalrymple & Rogers' formula, the extra dissipation in a dam break, and a run that asks
-for neither computing neither."""
+against Dalrymple & Rogers' formula, the energy the stress takes out of a dam break, and a run
+that asks for neither computing neither."""
 import numpy as np
 import pytest
 
 from coupling.runner import Simulation
 from coupling.scene import load_scene
-from fluid import viscosity
+from fluid import rates, viscosity
 from fluid.neighbours import NeighbourSearch
 from fluid.particles import FLUID
 
@@ -51,30 +51,37 @@ def test_sps_stress_of_a_linear_shear_is_the_formulas():
         np.testing.assert_allclose(diagonal[inner], -2 / 3 * viscosity.C_I * width**2 * shear**2, rtol=1e-9)
 
 
-def mechanical_energy_lost(turbulence, dx, t_end):
-    """Share of the initial kinetic + potential energy of the water lost by t_end."""
-    scene = load_scene(DAM_BREAK, [f"fluid.dx={dx}", f'fluid.turbulence="{turbulence}"'])
+def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
+    """The SPS eddy viscosity is dissipative (ν_t ≥ 0 acting on the strain rate): over the
+    dam break's first second (collapse, impact on the far wall, run-up) the work its
+    stress does on the water, ∫ Σ_i m_i a_sps,i·u_i dt with a_sps the difference between the
+    rates with and without it at the same state (sampled every 0.05 s), is negative. Its
+    effect on the water's energy is small at this spacing (about 0.2 % of the initial
+    potential energy; the numerical dissipation of the Riemann solver is some 30 times
+    larger), so it is measured on the term itself rather than from two runs."""
+    scene = load_scene(DAM_BREAK, ["fluid.dx=0.02", 'fluid.turbulence="sps"'])
     sim = Simulation(scene, DAM_BREAK)
-    g = scene["run"]["gravity"]
-
-    def energy():
-        P = sim.fluid.particles
+    solver = sim.fluid
+    c = solver.config
+    without = rates.build_rates(c.scheme, c.correction, c.kernel)
+    P, s = solver.particles, solver.search
+    none = tuple(np.zeros(0) for _ in range(3))
+    times, power = np.arange(0.05, 1.0 + 1e-9, 0.05), []
+    for t in times:
+        while sim.t < t * (1 - 1e-12):
+            sim.step(t)
+        solver._evaluate_rates()
+        ax, az = solver.ax.copy(), solver.az.copy()
+        drho, bx, bz, cx, cz = (np.zeros(P.n) for _ in range(5))
+        without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, solver.prm, none, drho, bx, bz,
+                cx, cz)
         f = P.kind == FLUID
-        return float((P.m[f] * (0.5 * (P.u[f] ** 2 + P.w[f] ** 2) + g * P.z[f])).sum())
-
-    e0 = energy()
-    while sim.t < t_end:
-        sim.step(t_end)
-    return (e0 - energy()) / e0
-
-
-def test_sps_dissipates_more_of_a_dam_break_than_none():
-    """The SPS stress is dissipative (its eddy viscosity ν_t ≥ 0 acts on the strain rate):
-    by the time the surge reaches the far wall the water has lost more of its mechanical
-    energy with it than without."""
-    without = mechanical_energy_lost("none", 0.02, 0.5)
-    with_sps = mechanical_energy_lost("sps", 0.02, 0.5)
-    assert with_sps > without
+        power.append(float((P.m[f] * ((ax - bx)[f] * P.u[f] + (az - bz)[f] * P.w[f])).sum()))
+    work = np.trapezoid(power, times)
+    g, block = scene["run"]["gravity"], scene["fluid"]["block"][0]
+    potential = 1000.0 * (block["x1"] - block["x0"]) * block["z1"] ** 2 / 2 * g      # J/m, the column's
+    assert work < 0.0
+    assert abs(work) < 0.05 * potential          # a sub-grid model, not the flow's main dissipation
 
 
 def test_a_run_without_viscosity_or_turbulence_computes_neither():
