@@ -56,9 +56,10 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
     dam break's first second (collapse, impact on the far wall, run-up) the work its
     stress does on the water, ∫ Σ_i m_i a_sps,i·u_i dt with a_sps the difference between the
     rates with and without it at the same state (sampled every 0.05 s), is negative. Its
-    effect on the water's energy is small at this spacing (about 0.2 % of the initial
-    potential energy; the numerical dissipation of the Riemann solver is some 30 times
-    larger), so it is measured on the term itself rather than from two runs."""
+    effect on the water's energy is small at this spacing (about 0.26 % of the column's
+    potential energy, while the water loses a third of it by then, in the impact and to the
+    Riemann solver's dissipation), below what a change of the time step does to two runs, so
+    it is measured on the term itself rather than from two runs."""
     scene = load_scene(DAM_BREAK, ["fluid.dx=0.02", 'fluid.turbulence="sps"'])
     sim = Simulation(scene, DAM_BREAK)
     solver = sim.fluid
