@@ -52,7 +52,7 @@ from dam_break import T_EXP, Z_EXP  # noqa: E402  (Martin & Moyce's series)
 
 from coupling.flume import D as FLUME_D, H as FLUME_H, T as FLUME_T, return_time, standing_flume  # noqa: E402
 from coupling.runner import Simulation  # noqa: E402
-from coupling.scene import load_scene  # noqa: E402
+from coupling.scene import SceneError, load_scene  # noqa: E402
 from coupling.waves import analyse  # noqa: E402
 from fluid.errors import Unstable  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
@@ -328,9 +328,15 @@ def run_cases(names, quick, folder, save):
         case = CASES[name]
         ladder = case.ladder[:2] if quick else case.ladder
         for option in case.options[:1] if quick else case.options:
-            case.run(option, ladder[0], folder)          # untimed: compiles the option's kernels
+            compiled = False
             for level in ladder:
-                row = case.run(option, level, folder)
+                try:
+                    if not compiled:                     # untimed: compiles the option's kernels
+                        compiled = case.run(option, level, folder) is not None
+                    row = case.run(option, level, folder)
+                except SceneError as err:                # a level the scene's checks refuse
+                    row = Row(name, option, level, 0, 0, math.nan, math.nan, math.nan, math.nan,
+                              f"refused: {str(err).split(': ', 2)[-1]}")
                 rows.append(row)
                 save(rows)
                 print(f"{row.case:16s} {row.option:22s} {row.level:9.3g} n={row.particles:6d} steps={row.steps:7d} "
