@@ -80,6 +80,8 @@ def build_fluid(scene, path="<scene>", moving=(), bodies=()):
         config = FluidConfig.from_scene(f, run)
     except ValueError as err:
         raise SceneError(f"{path}: [fluid] {err}") from None
+    if config.periodic:
+        _check_periodic(scene, path, config.periodic)
     placement.check_memory(blocks, walls, config, path)
     placement.check_bodies(walls, bodies)
     placement.check_probes(scene, path, walls, bodies)
@@ -96,6 +98,25 @@ def build_fluid(scene, path="<scene>", moving=(), bodies=()):
                 (solver.particles.kind == FLUID)).any():
             raise SceneError(f"{path}: [[fluid.block]] #{n + 1}: lies entirely inside a wall")
     return solver, _probes(scene, path, solver, blocks)
+
+
+def _check_periodic(scene, path, periodic):
+    """A domain periodic in x holds its water and walls within one period, has no tank (its
+    side walls would stand at the seam) and no paddle."""
+    x0, x1 = periodic
+    where = f"{path}: [fluid] periodic = [{x0:g}, {x1:g}]"
+    if "wavemaker" in scene:
+        raise SceneError(f"{where}: a paddle needs a flume with ends; leave out [wavemaker] or periodic")
+    for n, b in enumerate(scene["fluid"]["block"]):
+        if b["x0"] < x0 - 1e-12 or b["x1"] > x1 + 1e-12:
+            raise SceneError(f"{where}: [[fluid.block]] #{n + 1} (x {b['x0']:g}..{b['x1']:g} m) reaches outside the period")
+    for n, w in enumerate(scene["wall"]):
+        if w["kind"] == "tank":
+            raise SceneError(f"{where}: [[wall]] #{n + 1} is a tank, whose side walls would stand at the seam; "
+                             "use box or polyline walls")
+        xs = [w["x0"], w["x1"]] if w["kind"] == "box" else [pt[0] for pt in w["points"]]
+        if min(xs) < x0 - 1e-12 or max(xs) > x1 + 1e-12:
+            raise SceneError(f"{where}: [[wall]] #{n + 1} reaches outside the period")
 
 
 MIN_L_DX, MIN_H_DX = 10.0, 0.5

@@ -62,6 +62,11 @@ SCHEMA = {
         "turbulence": Key(str, "none", "", "sps: the sub-particle-scale eddy viscosity and stress of Dalrymple & "
                           "Rogers 2006 (Smagorinsky C_s = 0.12, C_I = 0.0066, filter width dx; fluid/viscosity.py); "
                           "none: not computed", ("none", "sps")),
+        "periodic": Key(list, [], "m", "[x0, x1]: the domain repeats along x with period x1 − x0 (a particle "
+                        "leaving at x1 comes back at x0, and pairs act across the seam); the water and walls must "
+                        "span it; [] means a domain with ends"),
+        "body_force": Key(float, 0.0, "m/s²", "a uniform acceleration of the water along x (drives the flow "
+                          "of a periodic channel)"),
         "wall_alpha": Key(float, 1.0002, "", "wall pressure factor α of the paper's rule (eq. 11)", positive=True),
         "wall_rule": Key(str, "extrapolated", "", "pressure of the wall particles: extrapolated: the fluid's pressure "
                          "interpolated to them plus the step that gravity and the wall's own acceleration give, not "

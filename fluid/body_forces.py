@@ -11,13 +11,15 @@ import math
 from numba import prange
 
 from .kernels import KERNELS
+from .neighbours import image
 from .particles import BODY, FLUID
 from .rates import SCHEMES, laminar_coefficient
 from .specialise import specialise
 
 
-def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, fz):
-    """fx, fz: the fluid's force on every BODY particle (0 for the others), N per metre.
+def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, ug, wg, fx, fz):
+    """fx, fz: the fluid's force on every BODY particle (0 for the others), N per metre;
+    (ug, wg) the velocity a boundary particle presents to the laminar term (rates.py).
     Parts: ``kernel``, ``pair_wall``, the constant ``laminar``."""
     h = prm.h
     eta2 = 0.01 * h * h
@@ -29,7 +31,7 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, f
                 i = nbr[k, s]
                 if kind[i] != FLUID:
                     continue
-                dx = x[i] - x[k]
+                dx = image(x[i] - x[k], prm.period)
                 dz = z[i] - z[k]
                 r2 = dx * dx + dz * dz
                 r = math.sqrt(r2)
@@ -41,8 +43,8 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, fx, f
                 sz -= m[i] * sik * f * dz
                 if laminar:
                     c = laminar_coefficient(i, k, f, r2, rho, m, eta2, prm)
-                    sx -= m[i] * c * (u[i] - u[k])
-                    sz -= m[i] * c * (w[i] - w[k])
+                    sx -= m[i] * c * (u[i] - ug[k])
+                    sz -= m[i] * c * (w[i] - wg[k])
         fx[k] = sx
         fz[k] = sz
 

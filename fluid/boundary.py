@@ -8,16 +8,17 @@ from numba import njit, prange
 
 from .eos import tait_density, tait_pressure
 from .kernels import KERNELS
+from .neighbours import image
 from .particles import FLUID
 from .specialise import specialise
 
 
 @njit(cache=True, parallel=True)
-def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
+def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support, period):
     """p_k = p(α (ρ_k + ρ̄_i)/2), ρ̄_i = (1/n) Σ_i ρ_i over the n fluid neighbours of k
     closer than ``support`` (paper eq. 11; α = 1.0002 in the paper). A boundary particle
     with no fluid neighbour is dry: p_k = 0 (no fluid particle sees it; the probes read it
-    as dry)."""
+    as dry). ``period``: of a domain periodic in x (0: none)."""
     r2max = support * support
     for k in prange(rho.size):
         if kind[k] == FLUID:
@@ -26,7 +27,7 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
         count = 0
         for s in range(nn[k]):
             j = nbr[k, s]
-            if kind[j] == FLUID and (x[j] - x[k]) ** 2 + (z[j] - z[k]) ** 2 < r2max:
+            if kind[j] == FLUID and image(x[j] - x[k], period) ** 2 + (z[j] - z[k]) ** 2 < r2max:
                 total += rho[j]
                 count += 1
         if count > 0:
@@ -42,7 +43,7 @@ def wall_pressure(x, z, rho, kind, nbr, nn, p, rho0, b, alpha, support):
 NORMAL_MIN = 0.1
 
 
-def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, ax, az, h, g, rho0, b):
+def extrapolated_template(x, z, u, w, rho, m, kind, nbr, nn, p, nx, nz, ax, az, h, g, rho0, b, period, ug, wg):
     """p_k = max(Σ_i W_ki (p_i + ρ_i (g − a_k)·(r_k − r_i)) / Σ_i W_ki, 0) over the fluid
     neighbours i of k, g = (0, −g) and a_k = (ax_k, az_k) the boundary particle's own
     acceleration (Adami, Hu & Adams 2012, eq. 27): the fluid's pressure interpolated to the
@@ -57,22 +58,29 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, ax, az, h, g, 
     Also the wall's normal toward the fluid, n_k = −Σ_j V⁰_j ∇_k W_kj / |…| over the
     boundary neighbours j with their rest volumes V⁰_j = m_j/ρ0 (away from the wall's mass;
     zero where |…| < NORMAL_MIN/h), for the wall pair's Riemann term (rates.wall_pair).
-    Part: ``kernel``."""
+    And the velocity the wall presents to the laminar viscous term, (ug, wg)_k = 2 u_k − ũ_k
+    with ũ_k = Σ_i W_ki u_i / Σ_i W_ki the fluid's velocity interpolated to it (Adami et al.
+    2012, eq. 22-23: no slip at the wall's face), u_k where it has no fluid neighbour.
+    ``period``: of a domain periodic in x (0: none). Part: ``kernel``."""
     for k in prange(rho.size):
         if kind[k] == FLUID:
             continue
         wsum = 0.0
         psum = 0.0
+        usum = 0.0
+        wvsum = 0.0
         gx = 0.0
         gz = 0.0
         for s in range(nn[k]):
             j = nbr[k, s]
-            dx = x[k] - x[j]
+            dx = image(x[k] - x[j], period)
             dz = z[k] - z[j]
             wkj, f = kernel((dx * dx + dz * dz) ** 0.5, h)
             if kind[j] == FLUID:
                 wsum += wkj
-                psum += wkj * (p[j] + rho[j] * ((g + az[k]) * (z[j] - z[k]) + ax[k] * (x[j] - x[k])))
+                psum += wkj * (p[j] + rho[j] * ((g + az[k]) * (-dz) + ax[k] * (-dx)))
+                usum += wkj * u[j]
+                wvsum += wkj * w[j]
             else:
                 vf = f * m[j] / rho0
                 gx -= vf * dx
@@ -80,8 +88,12 @@ def extrapolated_template(x, z, rho, m, kind, nbr, nn, p, nx, nz, ax, az, h, g, 
         if wsum > 0.0:
             p[k] = max(psum / wsum, 0.0)
             rho[k] = tait_density(p[k], rho0, b)
+            ug[k] = 2.0 * u[k] - usum / wsum
+            wg[k] = 2.0 * w[k] - wvsum / wsum
         else:
             p[k] = 0.0
+            ug[k] = u[k]
+            wg[k] = w[k]
         norm = (gx * gx + gz * gz) ** 0.5
         if norm * h > NORMAL_MIN:
             nx[k] = gx / norm

@@ -27,6 +27,8 @@ class FluidConfig:
     shifting: float
     viscosity: float
     turbulence: str
+    periodic: tuple
+    body_force: float
     wall_rule: str
     wall_alpha: float
     layers: int
@@ -41,6 +43,8 @@ class FluidConfig:
     def __post_init__(self):
         if not 0.0 <= self.beta_min <= 1.0:
             raise ValueError(f"beta_min: must be within 0..1 (a fraction of c0), got {self.beta_min}")
+        if self.periodic and not (len(self.periodic) == 2 and self.periodic[1] > self.periodic[0]):
+            raise ValueError(f"periodic: must be [x0, x1] with x1 > x0, got {list(self.periodic)}")
         if not self.rho_min < 1.0 < self.rho_max:
             raise ValueError(f"rho_min must be < 1 < rho_max (fractions of rho0), got {self.rho_min}, {self.rho_max}")
 
@@ -48,6 +52,7 @@ class FluidConfig:
     def from_scene(cls, fluid: dict, run: dict) -> "FluidConfig":
         """From a checked scene's [fluid] and [run] tables."""
         keys = {k: fluid[k] for k in cls.__dataclass_fields__ if k in fluid}
+        keys["periodic"] = tuple(float(v) for v in fluid.get("periodic", ()))
         return cls(**keys, gravity=run["gravity"], cfl=run["cfl"], force_factor=run["force_factor"])
 
     @property

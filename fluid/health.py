@@ -5,6 +5,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import KERNELS
+from .neighbours import image
 from .particles import FLUID
 from .specialise import specialise
 
@@ -53,7 +54,7 @@ def describe(codes, x, z, u, w, rho, limit=5) -> str:
     return "; ".join(lines)
 
 
-def kernel_sums_template(x, z, rho, m, kind, nbr, nn, h, gamma, ksum):
+def kernel_sums_template(x, z, rho, m, kind, nbr, nn, h, period, gamma, ksum):
     """For every fluid particle its kernel sum Γ_i = Σ_j V_j W_ij and its kernel-sum density
     Σ_j m_j W_ij, self included, over fluid and boundary neighbours. Part: ``kernel``."""
     w0 = kernel(0.0, h)[0]
@@ -65,7 +66,7 @@ def kernel_sums_template(x, z, rho, m, kind, nbr, nn, h, gamma, ksum):
             s = w0 * m[i]
             for k in range(nn[i]):
                 j = nbr[i, k]
-                wij = kernel(math.sqrt((x[i] - x[j]) ** 2 + (z[i] - z[j]) ** 2), h)[0]
+                wij = kernel(math.sqrt(image(x[i] - x[j], period) ** 2 + (z[i] - z[j]) ** 2), h)[0]
                 g += m[j] / rho[j] * wij
                 s += m[j] * wij
         gamma[i] = g
@@ -83,6 +84,6 @@ def density_consistency(solver) -> float:
         _BUILT[solver.kernel] = specialise(kernel_sums_template, solver.kernel, kernel=KERNELS[solver.kernel])
     P, s = solver.particles, solver.search
     gamma, ksum = np.empty(P.n), np.empty(P.n)
-    _BUILT[solver.kernel](P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, gamma, ksum)
+    _BUILT[solver.kernel](P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, s.period, gamma, ksum)
     inner = (P.kind == FLUID) & (gamma >= 0.99)
     return float(np.median(np.abs(ksum[inner] / P.rho[inner] - 1.0)))

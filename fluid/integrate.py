@@ -46,6 +46,14 @@ def kick_drift(x, z, u, w, kind, u0, w0, ax, az, dt):
 
 
 @njit(cache=True, parallel=True)
+def wrap(x, kind, x0, period):
+    """Put every fluid particle of a domain periodic in x back into [x0, x0 + period)."""
+    for i in prange(x.size):
+        if kind[i] == FLUID:
+            x[i] = x0 + (x[i] - x0) % period
+
+
+@njit(cache=True, parallel=True)
 def close_step(rho, drho, dt):
     """The second half kick of ρ with the rates at the end of the step."""
     half = 0.5 * dt
@@ -65,9 +73,12 @@ def extremes(u, w, ax, az, kind):
     return vmax2, amax2
 
 
-def time_step(h, c0, vmax, amax, cfl, force_factor):
-    """dt = min(C h/(c0 + max|u|), C_f √(h/max|a|)) (docs/references.md, Methods: CFL and force conditions)."""
+def time_step(h, c0, vmax, amax, cfl, force_factor, nu=0.0):
+    """dt = min(C h/(c0 + max|u|), C_f √(h/max|a|), 0.125 h²/ν) (docs/references.md, Methods: CFL,
+    force and, with a laminar viscosity ν, viscous conditions; the last after Morris et al. 1997)."""
     dt = cfl * h / (c0 + vmax)
+    if nu > 0.0:
+        dt = min(dt, 0.125 * h * h / nu)
     if amax > 0.0:
         dt = min(dt, force_factor * math.sqrt(h / amax))
     return dt

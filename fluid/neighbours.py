@@ -8,6 +8,9 @@ then close by at most a skin): ``update`` rebuilds it only then, so every consum
 checks r < 2h itself (the kernels vanish beyond it). Rows are padded, and the width is
 sized for about 2.5 times the neighbours of a regular lattice: a row that overflows
 means particles are clumping, which the step reports as an instability.
+
+A domain periodic in x (period L > 0) wraps the cells in x, and every pair's separation
+is that of the nearest image (``image``); L = 0 is a domain with ends.
 """
 import math
 from dataclasses import dataclass
@@ -19,18 +22,36 @@ from .kernels import SUPPORT
 from .particles import FLUID
 
 
+@njit(cache=True, inline="always")
+def image(d, period):
+    """The separation d along x of the nearest periodic image, d − L round(d/L), for a period
+    L > 0; d itself for L = 0."""
+    if period > 0.0:
+        return d - period * math.floor(d * (1.0 / period) + 0.5)
+    return d
+
+
 @dataclass
 class Grid:
-    """The cell grid over the domain [xmin, xmax] × [zmin, zmax]."""
+    """The cell grid over the domain [xmin, xmax] × [zmin, zmax]; with ``period`` L > 0 the
+    domain repeats in x and its ncx cells tile [xmin, xmin + L) exactly."""
 
     xmin: float
     zmin: float
     cell: float
     ncx: int
     ncz: int
+    period: float = 0.0
 
     @classmethod
-    def cover(cls, xmin, xmax, zmin, zmax, cell):
+    def cover(cls, xmin, xmax, zmin, zmax, cell, period=0.0):
+        if period > 0.0:
+            ncx = int(period // cell)
+            if ncx < 3:
+                raise ValueError(f"a periodic domain needs a period of at least three neighbour radii "
+                                 f"({3 * cell:.4g} m), got {period:.4g} m")
+            cell = period / ncx
+            return cls(xmin, zmin, cell, ncx, max(1, math.ceil((zmax - zmin) / cell)), period)
         return cls(xmin, zmin, cell, max(1, math.ceil((xmax - xmin) / cell)), max(1, math.ceil((zmax - zmin) / cell)))
 
 
@@ -76,33 +97,36 @@ def bin_particles(x, z, kind, xmin, zmin, cell, ncx, ncz, cell_of, order, cell_s
 
 
 @njit(cache=True, parallel=True)
-def gather_neighbours(x, z, kind, radius, cell_of, order, cell_start, wet, ncx, ncz, nbr, nn):
-    """Fill nbr[i, :nn[i]] with every j ≠ i closer than ``radius``. A boundary particle
-    with no fluid in its 3×3 cells gets an empty row: only its fluid neighbours are ever
-    used, so dry walls and blocks out of reach of the water cost nothing beyond the
-    binning. Returns the index of a particle whose row overflowed, or -1."""
+def gather_neighbours(x, z, kind, radius, cell_of, order, cell_start, wet, ncx, ncz, period, nbr, nn):
+    """Fill nbr[i, :nn[i]] with every j ≠ i closer than ``radius`` (through the periodic
+    seam if ``period`` > 0). A boundary particle with no fluid in its 3×3 cells gets an
+    empty row: only its fluid neighbours are ever used, so dry walls and blocks out of
+    reach of the water cost nothing beyond the binning. Returns the index of a particle
+    whose row overflowed, or -1."""
     r2max = radius * radius
     width = nbr.shape[1]
     overflow = -1
+    wrap = period > 0.0
     for i in prange(x.size):
         c = cell_of[i]
         cx = c % ncx
         cz = c // ncx
+        lo, hi = (cx - 1, cx + 2) if wrap else (max(cx - 1, 0), min(cx + 2, ncx))
         k = 0
         if kind[i] != FLUID:
             fluid_near = 0
             for jz in range(max(cz - 1, 0), min(cz + 2, ncz)):
-                for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                    fluid_near += wet[jz * ncx + jx]
+                for jx in range(lo, hi):
+                    fluid_near += wet[jz * ncx + jx % ncx]
             if fluid_near == 0:
                 nn[i] = 0
                 continue
         for jz in range(max(cz - 1, 0), min(cz + 2, ncz)):
-            for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                cc = jz * ncx + jx
+            for jx in range(lo, hi):
+                cc = jz * ncx + jx % ncx
                 for s in range(cell_start[cc], cell_start[cc + 1]):
                     j = order[s]
-                    dx = x[i] - x[j]
+                    dx = image(x[i] - x[j], period)
                     dz = z[i] - z[j]
                     if j != i and dx * dx + dz * dz < r2max:
                         if k < width:
@@ -118,14 +142,16 @@ def gather_neighbours(x, z, kind, radius, cell_of, order, cell_start, wet, ncx, 
 class NeighbourSearch:
     """Owns the cell grid, the counting-sort buffers and the neighbour table.
 
-    ``bounds`` = (xmin, xmax, zmin, zmax) of the domain; rows hold the pairs within
-    ``radius`` = 2h + skin; ``support`` = 2h. ``builds`` counts the rebuilds."""
+    ``bounds`` = (xmin, xmax, zmin, zmax) of the domain (periodic in x with ``period`` > 0,
+    xmax = xmin + period); rows hold the pairs within ``radius`` = 2h + skin; ``support`` =
+    2h. ``builds`` counts the rebuilds."""
 
-    def __init__(self, bounds, n: int, h: float, dx: float, skin: float = 0.0):
+    def __init__(self, bounds, n: int, h: float, dx: float, skin: float = 0.0, period: float = 0.0):
         self.support = SUPPORT * h
         self.skin = skin
         self.radius = self.support + skin
-        self.grid = Grid.cover(*bounds, self.radius)
+        self.period = period
+        self.grid = Grid.cover(*bounds, self.radius, period)
         g = self.grid
         self.cell_of = np.empty(n, np.int64)
         self.order = np.empty(n, np.int64)
@@ -148,4 +174,4 @@ class NeighbourSearch:
         self.z_ref[:] = z
         self.builds += 1
         return gather_neighbours(x, z, kind, self.radius, self.cell_of, self.order, self.cell_start, self.wet,
-                                 g.ncx, g.ncz, self.nbr, self.nn)
+                                 g.ncx, g.ncz, self.period, self.nbr, self.nn)

@@ -6,25 +6,28 @@ import numpy as np
 from numba import njit
 
 from .kernels import KERNELS
+from .neighbours import image
 from .particles import FLUID
 from .specialise import specialise
 
 
-def fluid_sums_template(px, pz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, order, cell_start):
+def fluid_sums_template(px, pz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, period, order, cell_start):
     """Kernel sums near (px, pz): returns (Σ V_j W over the fluid particles, the same over the
     boundary particles that the water presses on (p_k > 0: the wall rule gives them the
-    water's pressure, boundary.py), and Σ p_j V_j W over both). Part: ``kernel``."""
+    water's pressure, boundary.py), and Σ p_j V_j W over both), through the seam of a domain
+    periodic in x (``period`` > 0). Part: ``kernel``."""
     cx = int((px - xmin) / cell)
     cz = int((pz - zmin) / cell)
+    lo, hi = (cx - 1, cx + 2) if period > 0.0 else (max(cx - 1, 0), min(cx + 2, ncx))
     vol = 0.0
     pressed = 0.0
     pres = 0.0
     for jz in range(max(cz - 1, 0), min(cz + 2, ncz)):
-        for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-            c = jz * ncx + jx
+        for jx in range(lo, hi):
+            c = jz * ncx + jx % ncx
             for s in range(cell_start[c], cell_start[c + 1]):
                 j = order[s]
-                r = math.hypot(px - x[j], pz - z[j])
+                r = math.hypot(image(px - x[j], period), pz - z[j])
                 wij, f = kernel(r, h)
                 v = m[j] / rho[j] * wij
                 if kind[j] == FLUID:
@@ -38,17 +41,17 @@ def fluid_sums_template(px, pz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx,
 
 
 def surface_template(px, ztop, zbot, step, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz,
-                     order, cell_start):
+                     period, order, cell_start):
     """Highest z on the vertical x = px where the fluid fraction Σ V_j W reaches ½ (NaN if
     dry): a downward scan in ``step`` then bisection. Part: ``sums``."""
     zz = ztop
     while zz > zbot:
-        if sums(px, zz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, order, cell_start)[0] >= 0.5:
+        if sums(px, zz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, period, order, cell_start)[0] >= 0.5:
             lo = zz
             hi = zz + step
             for _ in range(30):
                 mid = 0.5 * (lo + hi)
-                if sums(px, mid, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, order,
+                if sums(px, mid, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, period, order,
                         cell_start)[0] >= 0.5:
                     lo = mid
                 else:
@@ -59,7 +62,7 @@ def surface_template(px, ztop, zbot, step, x, z, rho, p, m, kind, h, xmin, zmin,
 
 
 @njit(cache=True)
-def front_position(x, z, kind, nbr, nn, support, zbed, band, min_neighbours):
+def front_position(x, z, kind, nbr, nn, support, zbed, band, min_neighbours, period):
     """Largest x of a fluid particle within ``band`` above the bed that has at least
     ``min_neighbours`` fluid neighbours closer than ``support`` (isolated droplets do not
     count)."""
@@ -71,7 +74,7 @@ def front_position(x, z, kind, nbr, nn, support, zbed, band, min_neighbours):
         count = 0
         for k in range(nn[i]):
             j = nbr[i, k]
-            if kind[j] == FLUID and (x[j] - x[i]) ** 2 + (z[j] - z[i]) ** 2 < r2max:
+            if kind[j] == FLUID and image(x[j] - x[i], period) ** 2 + (z[j] - z[i]) ** 2 < r2max:
                 count += 1
         if count >= min_neighbours:
             best = x[i]
@@ -114,7 +117,7 @@ class Probe:
         """The particle arrays and cell lists the probe kernels read."""
         s, g, P = solver.search, solver.search.grid, solver.particles
         return (P.x, P.z, P.rho, P.p, P.m, P.kind, solver.h, g.xmin, g.zmin, g.cell, g.ncx, g.ncz,
-                s.order, s.cell_start)
+                g.period, s.order, s.cell_start)
 
     def wet_share(self, solver) -> float:
         """The share of a pressure probe's kernel that the water and the boundary particles it
@@ -133,4 +136,5 @@ class Probe:
         if self.kind == "elevation":
             ztop = g.zmin + g.ncz * g.cell
             return float(surface(self.x, ztop, g.zmin, 0.5 * solver.h, *args))
-        return float(front_position(P.x, P.z, P.kind, s.nbr, s.nn, s.support, self.z, 3.0 * solver.dx, 3)) + 0.5 * solver.dx
+        return float(front_position(P.x, P.z, P.kind, s.nbr, s.nn, s.support, self.z, 3.0 * solver.dx, 3,
+                                    s.period)) + 0.5 * solver.dx

@@ -19,6 +19,7 @@ from typing import NamedTuple
 from numba import njit, prange
 
 from .kernels import KERNELS, SUPPORT
+from .neighbours import image
 from .particles import BODY, FLUID
 from .specialise import specialise
 
@@ -30,7 +31,8 @@ class PairParams(NamedTuple):
     and density diffusion δ (classic scheme), the CSPM guard's det L bounds, the Riemann
     dissipation floor β_min, extrapolated (1.0 with the extrapolated wall rule: the wall
     pair carries the Riemann term against the wall's normal) and the laminar kinematic
-    viscosity ν (m²/s, fluid/viscosity.py)."""
+    viscosity ν (m²/s, fluid/viscosity.py), the period L of a domain periodic in x (m; 0:
+    none) and a body acceleration gx along x (m/s², drives a periodic channel)."""
 
     h: float
     c0: float
@@ -44,6 +46,8 @@ class PairParams(NamedTuple):
     beta_min: float
     extrapolated: float
     nu: float = 0.0
+    period: float = 0.0
+    gx: float = 0.0
 
 
 @njit(cache=True, inline="always")
@@ -183,15 +187,16 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
             ixx * sxx + ixz * szx + izx * sxz + izz * szz)
 
 
-def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, drho, ax, az, abx, abz):
+def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, wg, drho, ax, az, abx, abz):
     """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
     particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
     coupler's force balance compares with the force on the bodies).
     Parts: ``kernel``, ``pair_fluid`` (fluid-fluid), ``pair_wall`` (fluid-boundary),
     ``finish`` (the correction of the fluid-fluid sums), and the constants ``laminar`` (the
-    laminar viscous term, prm.nu) and ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of
-    every particle; fluid/viscosity.py). Boundary pairs keep the plain gradient (paper
+    laminar viscous term, prm.nu, with (ug, wg) the velocity a boundary particle presents to
+    it) and ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of every particle;
+    fluid/viscosity.py). Boundary pairs keep the plain gradient (paper
     eq. 10), so that their forces are pairwise equal and opposite; the viscous terms are
     not corrected (they are not gradients)."""
     h = prm.h
@@ -221,7 +226,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, drho,
             fluid_j = kind[j] == FLUID
             if not (fluid_i or fluid_j):
                 continue
-            dx = x[i] - x[j]
+            dx = image(x[i] - x[j], prm.period)
             dz = z[i] - z[j]
             r2 = dx * dx + dz * dz
             if r2 >= r2max:                         # in the row's skin, beyond the support
@@ -253,11 +258,13 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, drho,
                     czz += s * gz
             if laminar and fluid_i:
                 c = laminar_coefficient(i, j, f, r2, rho, m, eta2, prm)
-                vxx += c * (u[i] - u[j])
-                vzz += c * (w[i] - w[j])
+                uj = u[j] if fluid_j else ug[j]
+                wj = w[j] if fluid_j else wg[j]
+                vxx += c * (u[i] - uj)
+                vzz += c * (w[i] - wj)
                 if kind[j] == BODY:
-                    cxx += c * (u[i] - u[j])
-                    czz += c * (w[i] - w[j])
+                    cxx += c * (u[i] - uj)
+                    czz += c * (w[i] - wj)
             sxx += gx * vx
             sxz += gx * vz
             szx += gz * vx
@@ -269,7 +276,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, drho,
             lzz -= vj * gz * dz
         if fluid_i:
             a_x, a_z, d = finish(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm)
-            ax[i] = a_x + bxx + vxx
+            ax[i] = a_x + bxx + vxx + prm.gx
             az[i] = a_z + bzz + vzz - prm.g
             drho[i] = d
         else:

@@ -27,6 +27,7 @@ import numpy as np
 from numba import prange
 
 from .kernels import KERNELS, SUPPORT
+from .neighbours import image
 from .particles import FLUID
 from .specialise import specialise
 
@@ -35,8 +36,9 @@ SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
 
 
-def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
-    """sx, sz: the shift of every fluid particle (0 for the others). Parts: ``kernel``."""
+def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
+    """sx, sz: the shift of every fluid particle (0 for the others); ``period``: of a domain
+    periodic in x (0: none). Parts: ``kernel``."""
     w_dx = kernel(dx, h)[0]
     w_0 = kernel(0.0, h)[0]
     cap = CAP * dx
@@ -52,7 +54,7 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
             gamma = w_0 * m[i] / rho[i]
             for s in range(nn[i]):
                 j = nbr[i, s]
-                rx = x[i] - x[j]
+                rx = image(x[i] - x[j], period)
                 rz = z[i] - z[j]
                 r2 = rx * rx + rz * rz
                 if r2 >= r2max:                         # in the row's skin, beyond the support
@@ -85,7 +87,7 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, sx, sz):
         sz[i] = oz
 
 
-def shift_density_template(x, z, rho, m, kind, nbr, nn, h, sx, sz, drho):
+def shift_density_template(x, z, rho, m, kind, nbr, nn, h, period, sx, sz, drho):
     """drho: the density change of every fluid particle that its neighbours' and its own
     shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
     (boundary particles do not shift). Part: ``kernel``."""
@@ -95,7 +97,7 @@ def shift_density_template(x, z, rho, m, kind, nbr, nn, h, sx, sz, drho):
         if kind[i] == FLUID:
             for s in range(nn[i]):
                 j = nbr[i, s]
-                rx = x[i] - x[j]
+                rx = image(x[i] - x[j], period)
                 rz = z[i] - z[j]
                 r2 = rx * rx + rz * rz
                 if r2 >= r2max:
@@ -132,7 +134,7 @@ class Shifting:
         Courant number CFL = c0 dt / h and Ma = vmax / c0."""
         P, s = solver.particles, solver.search
         coef = 4.0 * self.strength * solver.h * vmax * dt
-        self._shift(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, self.sx, self.sz)
+        self._shift(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, s.period, self.sx, self.sz)
         return self.sx, self.sz
 
     def apply(self, solver, vmax, dt):
@@ -140,7 +142,7 @@ class Shifting:
         the volume the shift gives them."""
         sx, sz = self.shifts(solver, vmax, dt)
         P, s = solver.particles, solver.search
-        self._density(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, sx, sz, self.drho)
+        self._density(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, s.period, sx, sz, self.drho)
         P.x += sx
         P.z += sz
         P.rho += self.drho

@@ -44,17 +44,23 @@ class FluidSolver:
         self.b = eos.tait_b(c.rho0, self.c0)
         self.rho_band = (c.rho_min * c.rho0, c.rho_max * c.rho0)
         self.particles = self._layout(c.wall_layers)
+        self.period = c.periodic[1] - c.periodic[0] if c.periodic else 0.0
         self.domain = domain if domain is not None else self._default_domain()
-        self.search = NeighbourSearch(self.domain, self.particles.n, self.h, c.dx, c.skin * SUPPORT * self.h)
+        self.search = NeighbourSearch(self.domain, self.particles.n, self.h, c.dx, c.skin * SUPPORT * self.h,
+                                      self.period)
         self.prm = rates.PairParams(h=self.h, c0=self.c0, rho0=c.rho0, g=c.gravity, b=self.b, alpha=c.alpha,
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
-                                    extrapolated=float(self._extrapolate is not None), nu=c.viscosity)
+                                    extrapolated=float(self._extrapolate is not None), nu=c.viscosity,
+                                    period=self.period, gx=c.body_force)
         laminar, sps = c.viscosity > 0.0, c.turbulence == "sps"
         self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps)
         self._body_forces = build_body_forces(c.scheme, c.kernel, laminar) if self.moving else None
         n = self.particles.n
         self._sps = viscosity.build_sps(c.kernel) if sps else None
         self.tau = tuple(np.zeros(n if sps else 0) for _ in range(3))   # SPS stress τ/ρ (xx, xz, zz)
+        # the velocity boundary particles present to the laminar term: their own, or with the
+        # extrapolated rule the no-slip image of the water's (boundary.py)
+        self.ghost = (np.zeros(n), np.zeros(n)) if self._extrapolate is not None else None
         self.shifting = Shifting(c.shifting, c.kernel, n) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
@@ -139,14 +145,18 @@ class FluidSolver:
         from the present state and neighbour table."""
         P, s = self.particles, self.search
         fx, fz = np.empty(P.n), np.empty(P.n)
-        self._body_forces(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, fx, fz)
+        self._body_forces(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm,
+                          *self._ghost(), fx, fz)
         return fx, fz
 
     def _default_domain(self):
         """Bounding box of all particles, 2h wider at the sides and bottom, and as tall
-        again above (room for splashes)."""
+        again above (room for splashes); along a periodic x, one period."""
         P, pad = self.particles, SUPPORT * self.h
         height = P.z.max() - P.z.min()
+        if self.period:
+            x0, x1 = self.config.periodic
+            return x0, x1, P.z.min() - pad, P.z.max() + height
         return P.x.min() - pad, P.x.max() + pad, P.z.min() - pad, P.z.max() + height
 
     # --- the step -----------------------------------------------------------------
@@ -156,6 +166,8 @@ class FluidSolver:
         if reorder:
             P.permute(self.search.order)
             self.ax, self.az = self.ax[self.search.order], self.az[self.search.order]
+            if self.ghost is not None:
+                self.ghost = tuple(g[self.search.order] for g in self.ghost)
             self._groups = self._group_movers()
         overflow = self.search.update(P.x, P.z, P.kind, force=reorder)
         if overflow >= 0:
@@ -168,17 +180,21 @@ class FluidSolver:
         eos.update_fluid_pressure(P.rho, P.kind, P.p, self.rho0, self.b)
         if self._extrapolate is None:
             boundary.wall_pressure(P.x, P.z, P.rho, P.kind, s.nbr, s.nn, P.p, self.rho0, self.b,
-                                   self.config.wall_alpha, s.support)
+                                   self.config.wall_alpha, s.support, self.period)
         else:
-            self._extrapolate(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.ax, self.az, self.h,
-                              self.g, self.rho0, self.b)
+            self._extrapolate(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.ax, self.az,
+                              self.h, self.g, self.rho0, self.b, self.period, *self.ghost)
+
+    def _ghost(self):
+        """(ug, wg): the velocity of every boundary particle as the laminar term sees it."""
+        return self.ghost if self.ghost is not None else (self.particles.u, self.particles.w)
 
     def _evaluate_rates(self):
         P, s = self.particles, self.search
         if self._sps is not None:
-            self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, *self.tau)
+            self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, self.period, *self.tau)
         self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.tau,
-                    self.drho, self.ax, self.az, self.abx, self.abz)
+                    *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz)
 
     def step(self, limit: float = math.inf) -> float:
         """Advance one time step (integrate.py), at most ``limit`` long; returns dt. Raises
@@ -186,7 +202,7 @@ class FluidSolver:
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)
         dt = min(integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
-                                     self.config.force_factor), limit)
+                                     self.config.force_factor, self.config.viscosity), limit)
         u0, w0 = self.saved
         integrate.open_step(P.x, P.z, P.u, P.w, P.rho, P.kind, u0, w0, self.drho, self.ax, self.az, dt)
         self.move_boundaries(self.t + 0.5 * dt)
@@ -199,6 +215,8 @@ class FluidSolver:
         for zone in self.damping:
             zone.apply(P, dt)
         self.move_boundaries(self.t + dt)
+        if self.period:
+            integrate.wrap(P.x, P.kind, self.config.periodic[0], self.period)
         self.steps += 1
         self._update_neighbours()
         self._evaluate_rates()

@@ -26,6 +26,7 @@ import math
 from numba import prange
 
 from .kernels import KERNELS, SUPPORT
+from .neighbours import image
 from .particles import FLUID
 from .specialise import specialise
 
@@ -33,9 +34,9 @@ C_S = 0.12          # Smagorinsky constant
 C_I = 0.0066        # the isotropic part's constant (Yoshizawa)
 
 
-def sps_template(x, z, u, w, rho, m, kind, nbr, nn, h, width, txx, txz, tzz):
+def sps_template(x, z, u, w, rho, m, kind, nbr, nn, h, width, period, txx, txz, tzz):
     """(txx, txz, tzz): τ/ρ (m²/s²) of every fluid particle (0 for the others), ``width`` the
-    filter width Δ (m). Part: ``kernel``."""
+    filter width Δ (m), ``period`` that of a domain periodic in x (0: none). Part: ``kernel``."""
     smag = (C_S * width) ** 2
     iso = (2.0 / 3.0) * C_I * width * width
     r2max = (SUPPORT * h) ** 2
@@ -50,7 +51,7 @@ def sps_template(x, z, u, w, rho, m, kind, nbr, nn, h, width, txx, txz, tzz):
             gzz = 0.0
             for s in range(nn[i]):
                 j = nbr[i, s]
-                dx = x[i] - x[j]
+                dx = image(x[i] - x[j], period)
                 dz = z[i] - z[j]
                 r2 = dx * dx + dz * dz
                 if r2 >= r2max:

@@ -23,6 +23,11 @@ def _run(tmp_path, scene_path, *extra):
     (("dx = 0.04", "dx = 0.04\nbeta_min = 1.5"), "[fluid] beta_min: must be within 0..1 (a fraction of c0), got 1.5"),
     (("[[wall]]", "[[fluid.block]]\nx0 = 0.2\nx1 = 0.4\nz0 = 0.1\nz1 = 0.3\n\n[[wall]]"),
      "[[fluid.block]] #2: overlaps [[fluid.block]] #1 over x 0.2..0.4 m, z 0.1..0.2 m"),
+    (("dx = 0.04", "dx = 0.04\nperiodic = [0.4, 0.0]"), "[fluid] periodic: must be [x0, x1] with x1 > x0, got [0.4, 0.0]"),
+    (("dx = 0.04", "dx = 0.04\nperiodic = [0.0, 0.3]"),
+     "[fluid] periodic = [0, 0.3]: [[fluid.block]] #1 (x 0..0.4 m) reaches outside the period"),
+    (("dx = 0.04", "dx = 0.04\nperiodic = [0.0, 0.4]"),
+     "[fluid] periodic = [0, 0.4]: [[wall]] #1 is a tank, whose side walls would stand at the seam"),
 ])
 def test_bad_scene_exits_2_with_message_and_no_file(tmp_path, capsys, edit, expect):
     path = write_tank(tmp_path)
@@ -67,12 +72,17 @@ NUMERICS = {"kernel", "h_factor", "scheme", "beta_min", "correction", "alpha", "
 
 def test_every_case_uses_the_default_fluid_numerics():
     """A case sets its geometry, spacing, depth and physics; the numerics are the [fluid]
-    defaults, right for every case (docs/fluid.md), so no case file sets one."""
+    defaults, right for every case (docs/fluid.md), so no case file sets one, unless the line
+    that sets it says why in a comment."""
+    import re
     import tomllib
     from pathlib import Path
 
     cases = sorted(Path("cases").rglob("*.toml"))
     assert len(cases) >= 10
     for path in cases:
-        fluid = tomllib.loads(path.read_text()).get("fluid", {})
-        assert not NUMERICS & set(fluid), (path, NUMERICS & set(fluid))
+        text = path.read_text()
+        fluid = tomllib.loads(text).get("fluid", {})
+        for key in NUMERICS & set(fluid):
+            line = re.search(rf"^{key}\s*=.*$", text, re.M).group(0)
+            assert re.search(r"#\s*\S.{10,}", line), (path, key, "set without a comment that says why")

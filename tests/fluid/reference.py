@@ -84,12 +84,28 @@ def sps_stress(x, z, u, w, rho, m, kind, h, width, kern):
     return tau
 
 
+def ghost_velocity(u, w, kind, x, z, h, kern):
+    """The velocity a boundary particle k presents to the laminar term with the extrapolated
+    rule (Adami et al. 2012): 2 u_k − Σ W_ki u_i / Σ W_ki over the fluid within 2h; u_k with
+    none. Returns (ug, wg) (the fluid's entries: their own velocity)."""
+    ug, wg = u.copy(), w.copy()
+    for k in np.flatnonzero(kind != 0):
+        r = np.hypot(x - x[k], z - z[k])
+        near = (kind == 0) & (r < 2 * h)
+        if near.any():
+            wk = kern(r[near], h)[0]
+            ug[k] = 2 * u[k] - (wk * u[near]).sum() / wk.sum()
+            wg[k] = 2 * w[k] - (wk * w[near]).sum() / wk.sum()
+    return ug, wg
+
+
 def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,
-          normals=None, nu=0.0, tau=None):
+          normals=None, nu=0.0, tau=None, ghost=None):
     """``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
     extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0.
     ``nu``: the laminar term m_j 4ν (x_ij·∇_iW)/((ρ_i + ρ_j)(r² + 0.01h²)) u_ij over every
-    neighbour of a fluid particle; ``tau``: the SPS stress (xx, xz, zz)/ρ, adding
+    neighbour of a fluid particle, a boundary neighbour at its velocity in ``ghost`` = (ug, wg)
+    (its own if None); ``tau``: the SPS stress (xx, xz, zz)/ρ, adding
     m_j (τ_i/ρ_i² + τ_j/ρ_j²)·∇_iW over its fluid neighbours (fluid/viscosity.py)."""
     n = x.size
     drho, ax, az, abx, abz = (np.zeros(n) for _ in range(5))
@@ -148,7 +164,10 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
             ax[i], az[i] = Minv @ A + Bw
             az[i] -= g
             xg = (np.array([dx[j], dz[j]]) * grad).sum(0)           # x_ij·∇_iW
-            lam = m[j] * 4 * nu * xg / ((rho[i] + rho[j]) * (r**2 + 0.01 * h * h)) * uij
+            ug, wg = ghost if ghost is not None else (u, w)
+            uj = np.where(kind[j] == 0, u[j], ug[j]), np.where(kind[j] == 0, w[j], wg[j])
+            lam = m[j] * 4 * nu * xg / ((rho[i] + rho[j]) * (r**2 + 0.01 * h * h)) * np.array([u[i] - uj[0],
+                                                                                          w[i] - uj[1]])
             visc = lam.sum(1)
             abx[i] += np.where(kind[j] == 3, lam[0], 0.0).sum()
             abz[i] += np.where(kind[j] == 3, lam[1], 0.0).sum()

@@ -59,6 +59,26 @@ def test_neighbour_table_matches_brute_force(skin):
     assert dry > 20                                   # ... and far from the water it does
 
 
+def test_neighbour_table_through_a_periodic_seam():
+    """In a domain periodic in x the rows hold every neighbour within 2h + skin by the
+    nearest image, those across the seam included."""
+    rng = np.random.default_rng(4)
+    period, h, skin = 0.2, 0.013, 0.005
+    x, z = rng.uniform(0, period, 400), rng.uniform(0, 0.1, 400)
+    kind = np.zeros(x.size, np.int8)
+    s = NeighbourSearch((0.0, period, -0.01, 0.11), x.size, h, 0.01, skin, period)
+    assert s.update(x, z, kind) == -1
+    dx = x[:, None] - x[None]
+    dx -= period * np.round(dx / period)
+    d = np.hypot(dx, z[:, None] - z[None])
+    across = 0
+    for i in range(x.size):
+        expect = set(np.flatnonzero((d[i] < 2 * h + skin) & (np.arange(x.size) != i)))
+        assert set(s.nbr[i, : s.nn[i]]) == expect
+        across += sum(abs(x[i] - x[j]) > period / 2 for j in expect)
+    assert across > 50
+
+
 def test_skin_keeps_the_table_until_a_particle_has_moved_half_of_it():
     """After random moves of up to skin/2 the old table still holds every pair within 2h
     (fluid rows, and boundary rows near the water) and is kept; one particle moved a little
@@ -94,16 +114,20 @@ CASES = [("riemann", 0.2, "cspm", "cubic", "mean", 0.0, False), ("riemann", 0.0,
 
 @pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule,nu,sps", CASES)
 def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule, nu, sps):
-    """Wall pressure (and, for the extrapolated rule, the walls' density and normals), the SPS
+    """Wall pressure (and, for the extrapolated rule, the walls' density, normals and no-slip
+    velocity), the SPS
     stress and the rates of every particle (with the laminar and SPS terms where asked) as
     their O(N²) twins give them, to round-off."""
     extrapolated = wall_rule == "extrapolated"
     x, z, u, w, rho, m, kind, dx = _layout(7, rows=3 if extrapolated else 1)
+    if sps:
+        u, w = 30 * u, 30 * w                    # so that the SPS term is not lost beside the pressure's
     h, c0, rho0, g, alpha, delta = 1.3 * dx, 20.0, 1000.0, 9.81, 0.05, 0.1
     b = eos.tait_b(rho0, c0)
     s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)   # a skin: rows reach past 2h
     s.update(x, z, kind)
     p, nx, nz = np.zeros(x.size), np.zeros(x.size), np.zeros(x.size)
+    ug, wg = u.copy(), w.copy()                       # the walls' own velocity (the paper's rule)
     eos.update_fluid_pressure(rho, kind, p, rho0, b)
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
     normals = None
@@ -112,7 +136,8 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         wax, waz = (np.where(kind != 0, rng.uniform(-3.0, 3.0, x.size), 0.0) for _ in range(2))
         p_ref, rho_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, wax, waz, h, g, rho0, b,
                                                                      kern)
-        boundary.extrapolated_pressure(kernel)(x, z, rho, m, kind, s.nbr, s.nn, p, nx, nz, wax, waz, h, g, rho0, b)
+        boundary.extrapolated_pressure(kernel)(x, z, u, w, rho, m, kind, s.nbr, s.nn, p, nx, nz, wax, waz, h, g, rho0,
+                                               b, 0.0, ug, wg)
         np.testing.assert_allclose(rho, rho_ref, rtol=1e-12)          # the walls' density from their pressure
         wet = np.array([kind[k] != 0 and (kind[s.nbr[k, :s.nn[k]]] == 0).any() for k in range(x.size)])
         np.testing.assert_allclose(nx[wet], nx_ref[wet], atol=1e-12)
@@ -121,8 +146,11 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         assert top.sum() >= 5 and np.all(nz[top] > 0.99)           # the top row's normal points at the water
         assert np.any(nz[wet & (z < -1.5 * dx)] < -0.9)           # the bottom row's away from it
         normals = (nx_ref, nz_ref)
+        ug_ref, wg_ref = reference.ghost_velocity(u, w, kind, x, z, h, kern)
+        np.testing.assert_allclose(ug[kind != 0], ug_ref[kind != 0], rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(wg[kind != 0], wg_ref[kind != 0], rtol=1e-12, atol=1e-14)
     else:
-        boundary.wall_pressure(x, z, rho, kind, s.nbr, s.nn, p, rho0, b, 1.0002, s.support)
+        boundary.wall_pressure(x, z, rho, kind, s.nbr, s.nn, p, rho0, b, 1.0002, s.support, 0.0)
         p_ref = np.where(kind == 0, reference.tait(rho, rho0, b),
                          reference.wall_pressure(rho, kind, x, z, h, rho0, b, 1.0002))
     np.testing.assert_allclose(p, p_ref, rtol=1e-12, atol=1e-9)
@@ -131,16 +159,15 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
     tau = tuple(np.zeros(x.size if sps else 0) for _ in range(3))
     tau_ref = None
     if sps:
-        u, w = 30 * u, 30 * w                    # so that the SPS term is not lost beside the pressure's
-        viscosity.build_sps(kernel)(x, z, u, w, rho, m, kind, s.nbr, s.nn, h, dx, *tau)
+        viscosity.build_sps(kernel)(x, z, u, w, rho, m, kind, s.nbr, s.nn, h, dx, 0.0, *tau)
         tau_ref = reference.sps_stress(x, z, u, w, rho, m, kind, h, dx, kern)
         for fast, slow in zip(tau, tau_ref):
             np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-12 * np.abs(tau_ref).max())
     drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
     rates.build_rates(scheme, correction, kernel, nu > 0, sps)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn,
-                                                               prm, tau, drho, ax, az, abx, abz)
+                                                               prm, tau, ug, wg, drho, ax, az, abx, abz)
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
-                          correction == "cspm", kern, normals, nu, tau_ref)
+                          correction == "cspm", kern, normals, nu, tau_ref, (ug, wg))
     assert np.abs(ref[3]).max() > 0                           # the layout has fluid-body pairs
     for fast, slow in zip((drho, ax, az, abx, abz), ref):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
@@ -157,7 +184,7 @@ def test_shift_density_change_matches_reference(kernel):
     rng = np.random.default_rng(6)
     sx, sz = (np.where(kind == 0, rng.uniform(-0.1, 0.1, x.size) * dx, 0.0) for _ in range(2))
     drho = np.zeros(x.size)
-    build_shift(kernel)[1](x, z, rho, m, kind, s.nbr, s.nn, h, sx, sz, drho)
+    build_shift(kernel)[1](x, z, rho, m, kind, s.nbr, s.nn, h, 0.0, sx, sz, drho)
     ref = reference.shift_density(x, z, rho, m, kind, h, sx, sz,
                                   {"cubic": reference.cubic, "wendland": reference.wendland}[kernel])
     assert np.abs(ref[kind != 0]).max() == 0 and np.abs(ref).max() > 0

@@ -1,6 +1,6 @@
-"""Viscosity and the SPS turbulence model (fluid/viscosity.py): the stress of a linear shear
-against Dalrymple & Rogers' formula, the energy the stress takes out of a dam break, and a run
-that asks for neither computing neither."""
+"""Viscosity and the SPS turbulence model (fluid/viscosity.py): Poiseuille flow against its
+closed form, the stress of a linear shear against Dalrymple & Rogers' formula, the energy the
+stress takes out of a dam break, and a run that asks for neither computing neither."""
 import numpy as np
 import pytest
 
@@ -13,6 +13,42 @@ from fluid.particles import FLUID
 from . import reference
 
 DAM_BREAK = "cases/dam_break.toml"
+POISEUILLE = "cases/poiseuille.toml"
+
+
+def poiseuille(z, t, force, nu, width, terms=200):
+    """Start-up Poiseuille flow from rest between plates at z = 0 and z = width (Morris et al.
+    1997, eq. 21): the parabola F z (L − z)/(2ν) less its decaying sine series."""
+    u = force / (2 * nu) * z * (width - z)
+    for n in range(1, 2 * terms, 2):
+        u -= (4 * force * width**2 / (nu * np.pi**3 * n**3) * np.sin(n * np.pi * z / width)
+              * np.exp(-(n * np.pi) ** 2 * nu * t / width**2))
+    return u
+
+
+def test_poiseuille_flow_settles_to_the_parabola():
+    """cases/poiseuille.toml (20 particles across, periodic along x): at t = 3 s (7 e-folding
+    times of the slowest mode) the mean velocity of each of the 20 particle rows is within
+    2 % of u_max of the closed form, and the flow stays along x (|w| under 1 % of u_max).
+    The no-slip walls are what the extrapolated rule's image velocity gives (boundary.py);
+    with the walls at rest instead it is 16 % off."""
+    scene = load_scene(POISEUILLE)
+    sim = Simulation(scene, POISEUILLE)
+    f, t_end = scene["fluid"], scene["run"]["t_end"]
+    width = scene["wall"][1]["z0"] - scene["wall"][0]["z1"]
+    while sim.t < t_end * (1 - 1e-12):
+        sim.step(t_end)
+    P = sim.fluid.particles
+    water = P.kind == FLUID
+    z, u = P.z[water], P.u[water]
+    row = np.floor(z / f["dx"]).astype(int)
+    assert set(row) == set(range(20))
+    zc = np.array([z[row == k].mean() for k in range(20)])
+    uc = np.array([u[row == k].mean() for k in range(20)])
+    u_max = f["body_force"] * width**2 / (8 * f["viscosity"])
+    assert np.abs(uc - poiseuille(zc, sim.t, f["body_force"], f["viscosity"], width)).max() < 0.02 * u_max
+    assert np.abs(P.w[water]).max() < 0.01 * u_max
+    assert P.x[water].min() >= f["periodic"][0] and P.x[water].max() < f["periodic"][1]
 
 
 def test_sps_stress_of_a_linear_shear_is_the_formulas():
@@ -32,7 +68,7 @@ def test_sps_stress_of_a_linear_shear_is_the_formulas():
     s = NeighbourSearch((-0.05, 0.3, -0.05, 0.3), x.size, h, dx, 0.2 * h)
     s.update(x, z, kind)
     tau = tuple(np.zeros(x.size) for _ in range(3))
-    viscosity.build_sps("wendland")(x, z, u, w, rho, m, kind, s.nbr, s.nn, h, dx, *tau)
+    viscosity.build_sps("wendland")(x, z, u, w, rho, m, kind, s.nbr, s.nn, h, dx, 0.0, *tau)
     twin = reference.sps_stress(x, z, u, w, rho, m, kind, h, dx, reference.wendland)
     for fast, slow in zip(tau, twin):
         np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-14)
@@ -74,8 +110,8 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
         solver._evaluate_rates()
         ax, az = solver.ax.copy(), solver.az.copy()
         drho, bx, bz, cx, cz = (np.zeros(P.n) for _ in range(5))
-        without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, solver.prm, none, drho, bx, bz,
-                cx, cz)
+        without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, solver.prm, none,
+                *solver._ghost(), drho, bx, bz, cx, cz)
         f = P.kind == FLUID
         power.append(float((P.m[f] * ((ax - bx)[f] * P.u[f] + (az - bz)[f] * P.w[f])).sum()))
     work = np.trapezoid(power, times)
