@@ -11,7 +11,7 @@ import math
 from numba import prange
 
 from .kernels import KERNELS
-from .neighbours import image
+from .neighbours import separation as separation_part
 from .particles import BODY, FLUID
 from .rates import SCHEMES, laminar_coefficient
 from .specialise import specialise
@@ -20,7 +20,7 @@ from .specialise import specialise
 def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, ug, wg, fx, fz):
     """fx, fz: the fluid's force on every BODY particle (0 for the others), N per metre;
     (ug, wg) the velocity a boundary particle presents to the laminar term (rates.py).
-    Parts: ``kernel``, ``pair_wall``, the constant ``laminar``."""
+    Parts: ``kernel``, ``pair_wall``, ``separation`` (rates.py), the constant ``laminar``."""
     h = prm.h
     eta2 = 0.01 * h * h
     for k in prange(x.size):
@@ -31,7 +31,7 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, ug, w
                 i = nbr[k, s]
                 if kind[i] != FLUID:
                     continue
-                dx = image(x[i] - x[k], prm.period)
+                dx = separation(x[i] - x[k], prm.period)
                 dz = z[i] - z[k]
                 r2 = dx * dx + dz * dz
                 r = math.sqrt(r2)
@@ -52,10 +52,12 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, ug, w
 _BUILT = {}
 
 
-def build_body_forces(scheme: str, kernel: str, laminar: bool = False):
-    """The body-force kernel specialised for (scheme, kernel) and the laminar term, compiled once."""
-    key = (scheme, kernel) + (("laminar",) if laminar else ())
+def build_body_forces(scheme: str, kernel: str, laminar: bool = False, periodic: bool = False):
+    """The body-force kernel specialised for (scheme, kernel), the laminar term and a periodic
+    domain, compiled once."""
+    key = (scheme, kernel) + tuple(k for k, on in (("laminar", laminar), ("periodic", periodic)) if on)
     if key not in _BUILT:
         _BUILT[key] = specialise(body_force_template, "_".join(key), kernel=KERNELS[kernel],
-                                 pair_wall=SCHEMES[scheme]["pair_wall"], laminar=laminar)
+                                 pair_wall=SCHEMES[scheme]["pair_wall"], laminar=laminar,
+                                 separation=separation_part(periodic))
     return _BUILT[key]

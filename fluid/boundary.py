@@ -8,7 +8,7 @@ from numba import njit, prange
 
 from .eos import tait_density, tait_pressure
 from .kernels import KERNELS
-from .neighbours import image
+from .neighbours import image, separation as separation_part
 from .particles import FLUID
 from .specialise import specialise
 
@@ -60,8 +60,10 @@ def extrapolated_template(x, z, u, w, rho, m, kind, nbr, nn, p, nx, nz, ax, az, 
     zero where |…| < NORMAL_MIN/h), for the wall pair's Riemann term (rates.wall_pair).
     And the velocity the wall presents to the laminar viscous term, (ug, wg)_k = 2 u_k − ũ_k
     with ũ_k = Σ_i W_ki u_i / Σ_i W_ki the fluid's velocity interpolated to it (Adami et al.
-    2012, eq. 22-23: no slip at the wall's face), u_k where it has no fluid neighbour.
-    ``period``: of a domain periodic in x (0: none). Part: ``kernel``."""
+    2012, eq. 22-23: no slip at the wall's face), u_k where it has no fluid neighbour, if the
+    constant ``noslip`` (a laminar viscosity is on; else ug, wg are not touched).
+    ``period``: of a domain periodic in x (0: none). Parts: ``kernel``, ``separation``
+    (rates.py)."""
     for k in prange(rho.size):
         if kind[k] == FLUID:
             continue
@@ -73,14 +75,15 @@ def extrapolated_template(x, z, u, w, rho, m, kind, nbr, nn, p, nx, nz, ax, az, 
         gz = 0.0
         for s in range(nn[k]):
             j = nbr[k, s]
-            dx = image(x[k] - x[j], period)
+            dx = separation(x[k] - x[j], period)
             dz = z[k] - z[j]
             wkj, f = kernel((dx * dx + dz * dz) ** 0.5, h)
             if kind[j] == FLUID:
                 wsum += wkj
                 psum += wkj * (p[j] + rho[j] * ((g + az[k]) * (-dz) + ax[k] * (-dx)))
-                usum += wkj * u[j]
-                wvsum += wkj * w[j]
+                if noslip:
+                    usum += wkj * u[j]
+                    wvsum += wkj * w[j]
             else:
                 vf = f * m[j] / rho0
                 gx -= vf * dx
@@ -88,12 +91,14 @@ def extrapolated_template(x, z, u, w, rho, m, kind, nbr, nn, p, nx, nz, ax, az, 
         if wsum > 0.0:
             p[k] = max(psum / wsum, 0.0)
             rho[k] = tait_density(p[k], rho0, b)
-            ug[k] = 2.0 * u[k] - usum / wsum
-            wg[k] = 2.0 * w[k] - wvsum / wsum
+            if noslip:
+                ug[k] = 2.0 * u[k] - usum / wsum
+                wg[k] = 2.0 * w[k] - wvsum / wsum
         else:
             p[k] = 0.0
-            ug[k] = u[k]
-            wg[k] = w[k]
+            if noslip:
+                ug[k] = u[k]
+                wg[k] = w[k]
         norm = (gx * gx + gz * gz) ** 0.5
         if norm * h > NORMAL_MIN:
             nx[k] = gx / norm
@@ -106,8 +111,12 @@ def extrapolated_template(x, z, u, w, rho, m, kind, nbr, nn, p, nx, nz, ax, az, 
 _BUILT = {}
 
 
-def extrapolated_pressure(kernel: str):
-    """``extrapolated_template`` specialised for the solver's smoothing kernel."""
-    if kernel not in _BUILT:
-        _BUILT[kernel] = specialise(extrapolated_template, kernel, kernel=KERNELS[kernel])
-    return _BUILT[kernel]
+def extrapolated_pressure(kernel: str, noslip: bool = False, periodic: bool = False):
+    """``extrapolated_template`` specialised for the solver's smoothing kernel, the no-slip
+    image velocity and a periodic domain, compiled once."""
+    key = (kernel, noslip, periodic)
+    if key not in _BUILT:
+        tag = kernel + ("_noslip" if noslip else "") + ("_periodic" if periodic else "")
+        _BUILT[key] = specialise(extrapolated_template, tag, kernel=KERNELS[kernel], noslip=noslip,
+                                 separation=separation_part(periodic))
+    return _BUILT[key]

@@ -31,6 +31,18 @@ def image(d, period):
     return d
 
 
+@njit(cache=True, inline="always")
+def plain(d, period):
+    """The separation d itself: the ``separation`` part of kernels built for a domain with
+    ends, which then carry no trace of the periodic case."""
+    return d
+
+
+def separation(periodic: bool):
+    """The ``separation`` part of a pair kernel: ``image`` for a periodic domain, else ``plain``."""
+    return image if periodic else plain
+
+
 @dataclass
 class Grid:
     """The cell grid over the domain [xmin, xmax] × [zmin, zmax]; with ``period`` L > 0 the

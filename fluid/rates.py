@@ -19,7 +19,7 @@ from typing import NamedTuple
 from numba import njit, prange
 
 from .kernels import KERNELS, SUPPORT
-from .neighbours import image
+from .neighbours import separation as separation_part
 from .particles import BODY, FLUID
 from .specialise import specialise
 
@@ -193,7 +193,8 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
     is the part of a fluid particle's acceleration due to BODY particles (what the
     coupler's force balance compares with the force on the bodies).
     Parts: ``kernel``, ``pair_fluid`` (fluid-fluid), ``pair_wall`` (fluid-boundary),
-    ``finish`` (the correction of the fluid-fluid sums), and the constants ``laminar`` (the
+    ``finish`` (the correction of the fluid-fluid sums), ``separation`` (along x: the nearest
+    periodic image, or plain), and the constants ``laminar`` (the
     laminar viscous term, prm.nu, with (ug, wg) the velocity a boundary particle presents to
     it) and ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of every particle;
     fluid/viscosity.py). Boundary pairs keep the plain gradient (paper
@@ -226,7 +227,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
             fluid_j = kind[j] == FLUID
             if not (fluid_i or fluid_j):
                 continue
-            dx = image(x[i] - x[j], prm.period)
+            dx = separation(x[i] - x[j], prm.period)
             dz = z[i] - z[j]
             r2 = dx * dx + dz * dz
             if r2 >= r2max:                         # in the row's skin, beyond the support
@@ -293,11 +294,14 @@ CORRECTIONS = {"cspm": finish_cspm, "none": finish_plain}
 _BUILT = {}
 
 
-def build_rates(scheme: str, correction: str, kernel: str, laminar: bool = False, sps: bool = False):
-    """The rates kernel specialised for (scheme, correction, kernel) and the viscous terms
-    asked for (a kernel without them has no trace of them), compiled once."""
-    key = (scheme, correction, kernel) + (("laminar",) if laminar else ()) + (("sps",) if sps else ())
+def build_rates(scheme: str, correction: str, kernel: str, laminar: bool = False, sps: bool = False,
+                periodic: bool = False):
+    """The rates kernel specialised for (scheme, correction, kernel), the viscous terms asked
+    for and a periodic domain (a kernel without them has no trace of them), compiled once."""
+    key = (scheme, correction, kernel) + tuple(k for k, on in (("laminar", laminar), ("sps", sps),
+                                                                ("periodic", periodic)) if on)
     if key not in _BUILT:
         _BUILT[key] = specialise(rates_template, "_".join(key), kernel=KERNELS[kernel],
-                                 finish=CORRECTIONS[correction], laminar=laminar, sps=sps, **SCHEMES[scheme])
+                                 finish=CORRECTIONS[correction], laminar=laminar, sps=sps,
+                                 separation=separation_part(periodic), **SCHEMES[scheme])
     return _BUILT[key]

@@ -27,7 +27,7 @@ import numpy as np
 from numba import prange
 
 from .kernels import KERNELS, SUPPORT
-from .neighbours import image
+from .neighbours import separation as separation_part
 from .particles import FLUID
 from .specialise import specialise
 
@@ -38,7 +38,7 @@ CAP = 0.1          # largest shift, in dx
 
 def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
     """sx, sz: the shift of every fluid particle (0 for the others); ``period``: of a domain
-    periodic in x (0: none). Parts: ``kernel``."""
+    periodic in x (0: none). Parts: ``kernel``, ``separation`` (rates.py)."""
     w_dx = kernel(dx, h)[0]
     w_0 = kernel(0.0, h)[0]
     cap = CAP * dx
@@ -54,7 +54,7 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
             gamma = w_0 * m[i] / rho[i]
             for s in range(nn[i]):
                 j = nbr[i, s]
-                rx = image(x[i] - x[j], period)
+                rx = separation(x[i] - x[j], period)
                 rz = z[i] - z[j]
                 r2 = rx * rx + rz * rz
                 if r2 >= r2max:                         # in the row's skin, beyond the support
@@ -90,14 +90,14 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
 def shift_density_template(x, z, rho, m, kind, nbr, nn, h, period, sx, sz, drho):
     """drho: the density change of every fluid particle that its neighbours' and its own
     shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
-    (boundary particles do not shift). Part: ``kernel``."""
+    (boundary particles do not shift). Parts: ``kernel``, ``separation``."""
     r2max = (SUPPORT * h) ** 2
     for i in prange(x.size):
         d = 0.0
         if kind[i] == FLUID:
             for s in range(nn[i]):
                 j = nbr[i, s]
-                rx = image(x[i] - x[j], period)
+                rx = separation(x[i] - x[j], period)
                 rz = z[i] - z[j]
                 r2 = rx * rx + rz * rz
                 if r2 >= r2max:
@@ -111,21 +111,24 @@ def shift_density_template(x, z, rho, m, kind, nbr, nn, h, period, sx, sz, drho)
 _BUILT = {}
 
 
-def build_shift(kernel: str):
-    """The shifting kernels (shift, density change) for a smoothing kernel, compiled once."""
-    if kernel not in _BUILT:
-        _BUILT[kernel] = (specialise(shift_template, kernel, kernel=KERNELS[kernel]),
-                          specialise(shift_density_template, kernel, kernel=KERNELS[kernel]))
-    return _BUILT[kernel]
+def build_shift(kernel: str, periodic: bool = False):
+    """The shifting kernels (shift, density change) for a smoothing kernel and a domain with
+    ends or periodic in x, compiled once."""
+    key = (kernel, periodic)
+    if key not in _BUILT:
+        tag, parts = kernel + ("_periodic" if periodic else ""), dict(kernel=KERNELS[kernel],
+                                                                      separation=separation_part(periodic))
+        _BUILT[key] = specialise(shift_template, tag, **parts), specialise(shift_density_template, tag, **parts)
+    return _BUILT[key]
 
 
 class Shifting:
     """The shift of a solver's fluid particles, computed (``shifts``) and applied (``apply``)
     once a step."""
 
-    def __init__(self, strength: float, kernel: str, n: int):
+    def __init__(self, strength: float, kernel: str, n: int, periodic: bool = False):
         self.strength = strength
-        self._shift, self._density = build_shift(kernel)
+        self._shift, self._density = build_shift(kernel, periodic)
         self.sx, self.sz, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
 
     def shifts(self, solver, vmax, dt):

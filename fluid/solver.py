@@ -37,14 +37,16 @@ class FluidSolver:
         self.config = c = config
         self.dx, self.h, self.kernel = c.dx, c.h, c.kernel
         self.rho0, self.g = c.rho0, c.gravity
-        self._extrapolate = boundary.extrapolated_pressure(c.kernel) if c.wall_rule == "extrapolated" else None
+        laminar, sps, periodic = c.viscosity > 0.0, c.turbulence == "sps", bool(c.periodic)
+        self._extrapolate = (boundary.extrapolated_pressure(c.kernel, laminar, periodic)
+                             if c.wall_rule == "extrapolated" else None)
         self.blocks, self.walls, self.moving, self.damping = blocks, walls, list(moving), list(damping)
         self.depth = c.depth if c.depth else max(b.z1 - b.z0 for b in blocks)
         self.c0 = c.c0 if c.c0 else c.c0_factor * math.sqrt(c.gravity * self.depth)
         self.b = eos.tait_b(c.rho0, self.c0)
         self.rho_band = (c.rho_min * c.rho0, c.rho_max * c.rho0)
         self.particles = self._layout(c.wall_layers)
-        self.period = c.periodic[1] - c.periodic[0] if c.periodic else 0.0
+        self.period = c.periodic[1] - c.periodic[0] if periodic else 0.0
         self.domain = domain if domain is not None else self._default_domain()
         self.search = NeighbourSearch(self.domain, self.particles.n, self.h, c.dx, c.skin * SUPPORT * self.h,
                                       self.period)
@@ -52,16 +54,15 @@ class FluidSolver:
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
                                     extrapolated=float(self._extrapolate is not None), nu=c.viscosity,
                                     period=self.period, gx=c.body_force)
-        laminar, sps = c.viscosity > 0.0, c.turbulence == "sps"
-        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps)
-        self._body_forces = build_body_forces(c.scheme, c.kernel, laminar) if self.moving else None
+        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps, periodic)
+        self._body_forces = build_body_forces(c.scheme, c.kernel, laminar, periodic) if self.moving else None
         n = self.particles.n
-        self._sps = viscosity.build_sps(c.kernel) if sps else None
+        self._sps = viscosity.build_sps(c.kernel, periodic) if sps else None
         self.tau = tuple(np.zeros(n if sps else 0) for _ in range(3))   # SPS stress τ/ρ (xx, xz, zz)
-        # the velocity boundary particles present to the laminar term: their own, or with the
-        # extrapolated rule the no-slip image of the water's (boundary.py)
-        self.ghost = (np.zeros(n), np.zeros(n)) if self._extrapolate is not None else None
-        self.shifting = Shifting(c.shifting, c.kernel, n) if c.shifting > 0.0 else None
+        # the velocity boundary particles present to the laminar term: with the extrapolated
+        # rule the no-slip image of the water's (boundary.py), else their own
+        self.ghost = (np.zeros(n), np.zeros(n)) if self._extrapolate is not None and laminar else None
+        self.shifting = Shifting(c.shifting, c.kernel, n, periodic) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self.saved = [np.empty(n) for _ in range(2)]
@@ -183,7 +184,7 @@ class FluidSolver:
                                    self.config.wall_alpha, s.support, self.period)
         else:
             self._extrapolate(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, P.p, P.nx, P.nz, self.ax, self.az,
-                              self.h, self.g, self.rho0, self.b, self.period, *self.ghost)
+                              self.h, self.g, self.rho0, self.b, self.period, *self._ghost())
 
     def _ghost(self):
         """(ug, wg): the velocity of every boundary particle as the laminar term sees it."""

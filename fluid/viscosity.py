@@ -26,7 +26,7 @@ import math
 from numba import prange
 
 from .kernels import KERNELS, SUPPORT
-from .neighbours import image
+from .neighbours import separation as separation_part
 from .particles import FLUID
 from .specialise import specialise
 
@@ -36,7 +36,8 @@ C_I = 0.0066        # the isotropic part's constant (Yoshizawa)
 
 def sps_template(x, z, u, w, rho, m, kind, nbr, nn, h, width, period, txx, txz, tzz):
     """(txx, txz, tzz): τ/ρ (m²/s²) of every fluid particle (0 for the others), ``width`` the
-    filter width Δ (m), ``period`` that of a domain periodic in x (0: none). Part: ``kernel``."""
+    filter width Δ (m), ``period`` that of a domain periodic in x (0: none). Parts: ``kernel``,
+    ``separation`` (rates.py)."""
     smag = (C_S * width) ** 2
     iso = (2.0 / 3.0) * C_I * width * width
     r2max = (SUPPORT * h) ** 2
@@ -51,7 +52,7 @@ def sps_template(x, z, u, w, rho, m, kind, nbr, nn, h, width, period, txx, txz, 
             gzz = 0.0
             for s in range(nn[i]):
                 j = nbr[i, s]
-                dx = image(x[i] - x[j], period)
+                dx = separation(x[i] - x[j], period)
                 dz = z[i] - z[j]
                 r2 = dx * dx + dz * dz
                 if r2 >= r2max:
@@ -78,8 +79,11 @@ def sps_template(x, z, u, w, rho, m, kind, nbr, nn, h, width, period, txx, txz, 
 _BUILT = {}
 
 
-def build_sps(kernel: str):
-    """The SPS stress kernel for a smoothing kernel, compiled once."""
-    if kernel not in _BUILT:
-        _BUILT[kernel] = specialise(sps_template, kernel, kernel=KERNELS[kernel])
-    return _BUILT[kernel]
+def build_sps(kernel: str, periodic: bool = False):
+    """The SPS stress kernel for a smoothing kernel and a domain with ends or periodic in x,
+    compiled once."""
+    key = (kernel, periodic)
+    if key not in _BUILT:
+        _BUILT[key] = specialise(sps_template, kernel + ("_periodic" if periodic else ""), kernel=KERNELS[kernel],
+                                 separation=separation_part(periodic))
+    return _BUILT[key]

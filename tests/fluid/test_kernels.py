@@ -136,8 +136,8 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         wax, waz = (np.where(kind != 0, rng.uniform(-3.0, 3.0, x.size), 0.0) for _ in range(2))
         p_ref, rho_ref, nx_ref, nz_ref = reference.extrapolated_wall(rho, m, kind, x, z, wax, waz, h, g, rho0, b,
                                                                      kern)
-        boundary.extrapolated_pressure(kernel)(x, z, u, w, rho, m, kind, s.nbr, s.nn, p, nx, nz, wax, waz, h, g, rho0,
-                                               b, 0.0, ug, wg)
+        boundary.extrapolated_pressure(kernel, noslip=True)(x, z, u, w, rho, m, kind, s.nbr, s.nn, p, nx, nz, wax,
+                                                            waz, h, g, rho0, b, 0.0, ug, wg)
         np.testing.assert_allclose(rho, rho_ref, rtol=1e-12)          # the walls' density from their pressure
         wet = np.array([kind[k] != 0 and (kind[s.nbr[k, :s.nn[k]]] == 0).any() for k in range(x.size)])
         np.testing.assert_allclose(nx[wet], nx_ref[wet], atol=1e-12)

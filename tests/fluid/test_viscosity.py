@@ -127,6 +127,7 @@ def test_a_run_without_viscosity_or_turbulence_computes_neither():
     sim = Simulation(load_scene(DAM_BREAK, ["fluid.dx=0.05"]), DAM_BREAK)
     assert sim.fluid._sps is None and all(t.size == 0 for t in sim.fluid.tau)
     assert sim.fluid._rates.py_func.__qualname__ == "rates_template__riemann_none_wendland"
+    assert sim.fluid.ghost is None
     sim = Simulation(load_scene(DAM_BREAK, ["fluid.dx=0.05", "fluid.viscosity=1e-6", 'fluid.turbulence="sps"']),
                      DAM_BREAK)
     assert sim.fluid._rates.py_func.__qualname__ == "rates_template__riemann_none_wendland_laminar_sps"
