@@ -241,7 +241,11 @@ def _probes(scene, path, solver, blocks):
         wet_min = p.get("wet_min", 0.5)
         if wet_min > 1.0:
             raise SceneError(f"{where}: wet_min = {wet_min} is a share of the kernel: it must be at most 1")
-        probes.append(Probe(p["name"], p["kind"], x, z, wet_min))
+        z_top = p.get("z_top")
+        if z_top is not None and not z < z_top <= zmax:
+            raise SceneError(f"{where}: z_top = {z_top:g} m must lie above z = {z:g} m and within the domain "
+                             f"(z up to {zmax:.4g} m)")
+        probes.append(Probe(p["name"], p["kind"], x, z, wet_min, z_top))
     return probes
 
 

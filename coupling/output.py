@@ -48,6 +48,8 @@ class Output:
             g.attrs["kind"] = p.kind
             g.attrs["x"] = np.nan if p.x is None else p.x
             g.attrs["z"] = np.nan if p.z is None else p.z
+            if p.z_top is not None:
+                g.attrs["z_top"] = p.z_top
         for body in self.bodies:
             for name in self.body_fields:
                 self.file.create_dataset(f"bodies/{body}/{name}", shape=(0,), maxshape=(None,),

@@ -53,13 +53,14 @@ def _around(x, z, radius):
 
 
 def check_probes(scene, path, walls, entries):
-    """No pressure probe deeper than dx/2 inside a [[wall]]'s solid or a block at the start:
-    one on or near a face reads the water that touches it, as a pressure cell there does."""
+    """No pressure probe (nor the foot of a force probe) deeper than dx/2 inside a [[wall]]'s
+    solid or a block at the start: one on or near a face reads the water that touches it, as a
+    pressure cell there does."""
     from fluid.geometry import inside_polygon
 
     dx = scene["fluid"]["dx"]
     for n, p in enumerate(scene["probe"]):
-        if p["kind"] != "pressure":
+        if p["kind"] not in ("pressure", "force"):
             continue
         where = f"{path}: [[probe]] #{n + 1} ('{p['name']}')"
         xs, zs = _around(p["x"], p["z"], 0.5 * dx)

@@ -21,7 +21,8 @@ from .summary import open_output, scene_of
 
 FIELDS = {"p": ("pressure (kPa)", "RdBu_r"), "speed": ("speed (m/s)", "viridis"), "rho": ("density (kg/m³)", "cividis")}
 SOLIDS = {1: ("0.65", "wall"), 2: ("0.3", "piston"), 3: ("tab:orange", "block")}
-PROBE_UNITS = {"pressure": ("p (kPa)", 1e-3), "elevation": ("surface z (m)", 1.0), "front": ("front x (m)", 1.0)}
+PROBE_UNITS = {"pressure": ("p (kPa)", 1e-3), "elevation": ("surface z (m)", 1.0), "front": ("front x (m)", 1.0),
+               "force": ("F (N/m)", 1.0)}
 
 
 @dataclass

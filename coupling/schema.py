@@ -157,20 +157,25 @@ SCHEMA = {
         "rise": Key(float, 0.0, "m", "z shift from one block of a row to the next (a row along a slope)"),
     }),
     "probe": Section(doc="A probe sampled during the run.", array=True,
-                     kinds={"pressure": ("x", "z"), "elevation": ("x",), "front": ()}, keys={
+                     kinds={"pressure": ("x", "z"), "elevation": ("x",), "front": (), "force": ("x", "z", "z_top")},
+                     keys={
         "name": Key(str, REQUIRED, "", "the probe's name in the output (/probes/NAME)"),
         "kind": Key(str, REQUIRED, "", "pressure (Pa at a point), elevation (free-surface z at x, m), "
-                    "front (leading edge of the fluid along the bed, m)", ("pressure", "elevation", "front")),
-        "x": Key(float, REQUIRED, "m", "x of the point or gauge", kinds=("pressure", "elevation")),
-        "z": Key(float, REQUIRED, "m", "z of the point (pressure) or of the bed (front; default: "
-                 "the bottom of the lowest water block)", kinds=("pressure", "front")),
+                    "front (leading edge of the fluid along the bed, m), force (N/m: the horizontal force on a "
+                    "vertical face, ∫ p dz of the pressure read as by a pressure probe at points at most dx/2 "
+                    "apart from z to z_top at x)", ("pressure", "elevation", "front", "force")),
+        "x": Key(float, REQUIRED, "m", "x of the point, gauge or face", kinds=("pressure", "elevation", "force")),
+        "z": Key(float, REQUIRED, "m", "z of the point (pressure), of the bed (front; default: "
+                 "the bottom of the lowest water block) or of the face's foot (force)",
+                 kinds=("pressure", "front", "force")),
+        "z_top": Key(float, REQUIRED, "m", "z of the face's top (force)", kinds=("force",)),
         "array": Key(str, "", "", "gauges that give the same name here form an array (two or more, in front of "
                      "a structure): `sphdem summary` splits their waves into incident and reflected (Mansard & "
                      "Funke 1980)", kinds=("elevation",)),
         "wet_min": Key(float, 0.5, "", "the point reads 0 (atmospheric) unless the water and the wall particles "
                        "it presses on cover at least this share of the kernel (1 under water, also on a wall "
                        "face or in a corner; 1/2 on the free surface); 0 reads any fluid in reach", low=0.0,
-                       kinds=("pressure",)),
+                       kinds=("pressure", "force")),
     }),
     "wavemaker": Section(doc="A piston wavemaker (fluid/wavemaker.py, fluid/sea.py, docs/wavemaker.md): regular "
                          "waves by linear theory (paper eq. 23-24) or an irregular sea (JONSWAP or "

@@ -3,8 +3,9 @@
 At each wave gauge the zero-up-crossing wave height and period, and under an irregular sea
 the spectral sea state (Hm0, Tp, Tm-1,0, H1/3, Hmax; coupling/spectra.py); for each array
 of gauges the incident and reflected Hm0 and the reflection coefficient; at each pressure
-probe the largest peak, the mean and the median of the per-wave peaks (under a sea also the
-pressure exceeded by 2 % and 0.1 % of its events); at each front probe
+probe the largest peak, the mean, the median of the per-wave peaks and of the per-wave
+impulses ∫ p dt over each wave period (under a sea also the pressure exceeded by 2 % and 0.1 %
+of its events); at each force probe the same of its force per metre; at each front probe
 the furthest front; each block's largest displacement, rotation and fluid force; and the
 run's steps, wall time and particle counts. SI units; the key of every number names its unit.
 
@@ -110,6 +111,21 @@ def event_peaks(p, dt, period):
     return p[idx]
 
 
+def per_wave_impulses(t, p, period, t0):
+    """∫ p dt over each whole period from ``t0`` (the windows of ``per_wave_peaks``), trapezoid rule."""
+    starts = np.arange(t0, t[-1] - period + 1e-9, period) if t.size else []
+    return np.array([np.trapezoid(p[w], t[w]) for w in ((t >= a) & (t < a + period) for a in starts)])
+
+
+def _force(g, windows, filter_s):
+    """A force probe's numbers (N/m, N s/m): as a pressure probe's, of the force per metre."""
+    out = _pressure(g, windows, filter_s, False)
+    return {"x_m": out["x_m"], "z_m": out["z_m"], "z_top_m": float(g.attrs["z_top"]), "t0_s": out["t0_s"],
+            "peak_N_per_m": out["peak_Pa"], "mean_N_per_m": out["mean_Pa"],
+            "median_wave_peak_N_per_m": out["median_wave_peak_Pa"],
+            "median_wave_impulse_N_s_per_m": out["median_wave_impulse_Pa_s"], "waves": out["waves"]}
+
+
 def _pressure(g, windows, filter_s, sea):
     """A pressure probe's numbers; under a sea (``sea``) also the exceedance of its event
     peaks: p2 and p0.1, exceeded by 2 % and 0.1 % of the events."""
@@ -120,10 +136,12 @@ def _pressure(g, windows, filter_s, sea):
     t0 = windows.start(float(g.attrs["x"]))
     late = t >= t0
     peaks = per_wave_peaks(t, p, windows.period, t0) if windows.period else np.empty(0)
+    impulses = per_wave_impulses(t, p, windows.period, t0) if windows.period else np.empty(0)
     out = {"x_m": float(g.attrs["x"]), "z_m": float(g.attrs["z"]), "t0_s": t0,
            "peak_Pa": float(p[late].max()) if late.any() else math.nan,
            "mean_Pa": float(p[late].mean()) if late.any() else math.nan,
            "median_wave_peak_Pa": float(np.median(peaks)) if peaks.size else math.nan,
+           "median_wave_impulse_Pa_s": float(np.median(impulses)) if impulses.size else math.nan,
            "waves": int(peaks.size)}
     if sea:
         events = event_peaks(p[late], dt, windows.period) if late.sum() > 2 else np.empty(0)
@@ -211,7 +229,7 @@ def summarize(path, t0=None, filter_s=0.0) -> dict:
             if run["wall_s"] > 0 and scene.get("fluid"):
                 run["particle_steps_per_s"] = run["fluid_particles"] * run["steps"] / run["wall_s"]
         out = {"file": str(path), "run": run, "windows": {"period_s": windows.period, "filter_s": filter_s},
-               "gauges": {}, "pressures": {}, "fronts": {}, "bodies": {}}
+               "gauges": {}, "pressures": {}, "forces": {}, "fronts": {}, "bodies": {}}
         wm = scene.get("wavemaker")
         swl = wm["swl"] if wm else 0.0
         sea = bool(wm) and wm.get("spectrum", "regular") != "regular"
@@ -221,6 +239,8 @@ def summarize(path, t0=None, filter_s=0.0) -> dict:
                 out["gauges"][name] = _gauge(g, windows, swl, sea)
             elif kind == "pressure":
                 out["pressures"][name] = _pressure(g, windows, filter_s, sea)
+            elif kind == "force":
+                out["forces"][name] = _force(g, windows, filter_s)
             else:
                 out["fronts"][name] = _front(g)
         for name, b in sorted(f.get("bodies", {}).items(), key=lambda item: natural(item[0])):
@@ -236,7 +256,7 @@ def flat(summary) -> dict:
     row = {"file": summary["file"]}
     for group in ("run", "windows"):
         row.update({f"{group}.{k}": v for k, v in summary[group].items()})
-    for group in ("gauges", "pressures", "fronts", "bodies", "arrays"):
+    for group in ("gauges", "pressures", "forces", "fronts", "bodies", "arrays"):
         for name, values in summary.get(group, {}).items():
             row.update({f"{group}.{name}.{k}": v for k, v in values.items()})
     return row
@@ -276,7 +296,12 @@ def to_text(summary) -> str:
             sea = (f"  p2% = {p['p2_Pa'] / 1e3:7.3f} kPa  p0.1% = {p['p01_Pa'] / 1e3:7.3f} kPa ({p['events']} events)"
                    if "events" in p else "")
             lines.append(f"  {n:>10s}  x = {p['x_m']:7.3f} m  z = {p['z_m']:7.3f} m  peak = {p['peak_Pa'] / 1e3:7.3f} kPa"
-                         f"  median per-wave peak = {p['median_wave_peak_Pa'] / 1e3:7.3f} kPa  ({p['waves']} waves){sea}")
+                         f"  median per-wave peak = {p['median_wave_peak_Pa'] / 1e3:7.3f} kPa  impulse = "
+                         f"{p['median_wave_impulse_Pa_s']:7.1f} Pa s  ({p['waves']} waves){sea}")
+    for n, p in summary.get("forces", {}).items():
+        lines.append(f"force {n} (x = {p['x_m']:.3f} m, z = {p['z_m']:.3f}..{p['z_top_m']:.3f} m): peak = "
+                     f"{p['peak_N_per_m']:8.2f} N/m  median per-wave peak = {p['median_wave_peak_N_per_m']:8.2f} N/m  "
+                     f"median per-wave impulse = {p['median_wave_impulse_N_s_per_m']:7.3f} N s/m  ({p['waves']} waves)")
     for n, fr in summary["fronts"].items():
         lines.append(f"front {n}: furthest x = {fr['furthest_m']:.4f} m, final {fr['final_m']:.4f} m")
     if summary["bodies"]:

@@ -61,6 +61,22 @@ def surface_template(px, ztop, zbot, step, x, z, rho, p, m, kind, h, xmin, zmin,
     return np.nan
 
 
+def face_force_template(px, z0, z1, points, wet_min, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz,
+                        period, order, cell_start):
+    """∫ p dz along x = px from z0 to z1 by the trapezoid rule over ``points`` equally spaced
+    points, p read at each as the pressure probe reads it (wet share at least ``wet_min``,
+    else 0): the horizontal force per metre on a vertical face. Part: ``sums``."""
+    dz = (z1 - z0) / (points - 1)
+    total = 0.0
+    for k in range(points):
+        vol, pressed, pres = sums(px, z0 + k * dz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx, ncz, period,
+                                  order, cell_start)
+        wet = vol + pressed
+        value = pres / wet if wet > 1e-6 and wet >= wet_min else 0.0
+        total += value * (0.5 if k == 0 or k == points - 1 else 1.0)
+    return total * dz
+
+
 @njit(cache=True)
 def front_position(x, z, kind, nbr, nn, support, zbed, band, min_neighbours, period):
     """Largest x of a fluid particle within ``band`` above the bed that has at least
@@ -85,10 +101,11 @@ _BUILT = {}
 
 
 def probe_kernels(kernel: str):
-    """(fluid_sums, surface) specialised for the solver's smoothing kernel."""
+    """(fluid_sums, surface, face_force) specialised for the solver's smoothing kernel."""
     if kernel not in _BUILT:
         sums = specialise(fluid_sums_template, kernel, parallel=False, kernel=KERNELS[kernel])
-        _BUILT[kernel] = sums, specialise(surface_template, kernel, parallel=False, sums=sums)
+        _BUILT[kernel] = (sums, specialise(surface_template, kernel, parallel=False, sums=sums),
+                          specialise(face_force_template, kernel, parallel=False, sums=sums))
     return _BUILT[kernel]
 
 
@@ -104,13 +121,15 @@ class Probe:
     away);
     ``elevation`` (m, the z where the fluid fraction Σ V_j W falls to ½ on the vertical
     through x; NaN if dry); ``front`` (m, the leading edge x_max + dx/2 of the fluid
-    along the bed at z, ignoring droplets with fewer than 3 fluid neighbours).
+    along the bed at z, ignoring droplets with fewer than 3 fluid neighbours); ``force``
+    (N/m, the horizontal force on the vertical face at x from z to z_top, ∫ p dz of the
+    pressure read as a pressure probe reads it at points at most dx/2 apart).
     """
 
-    KINDS = ("pressure", "elevation", "front")
+    KINDS = ("pressure", "elevation", "front", "force")
 
-    def __init__(self, name, kind, x=None, z=None, wet_min=0.5):
-        self.name, self.kind, self.x, self.z, self.wet_min = name, kind, x, z, wet_min
+    def __init__(self, name, kind, x=None, z=None, wet_min=0.5, z_top=None):
+        self.name, self.kind, self.x, self.z, self.wet_min, self.z_top = name, kind, x, z, wet_min, z_top
 
     @staticmethod
     def _state(solver):
@@ -128,7 +147,10 @@ class Probe:
     def sample(self, solver) -> float:
         s, g, P = solver.search, solver.search.grid, solver.particles
         args = self._state(solver)
-        sums, surface = probe_kernels(solver.kernel)
+        sums, surface, face_force = probe_kernels(solver.kernel)
+        if self.kind == "force":
+            points = max(2, math.ceil((self.z_top - self.z) / (0.5 * solver.dx)) + 1)
+            return face_force(self.x, self.z, self.z_top, points, self.wet_min, *args)
         if self.kind == "pressure":
             vol, pressed, pres = sums(self.x, self.z, *args)
             wet = vol + pressed

@@ -14,7 +14,8 @@ CASE = "cases/hydrostatic_tank.toml"
 def test_still_tank_holds_hydrostatic_pressure_at_rest():
     """The defaults, H/dx = 25: over 1.0-1.5 s (after the start-up acoustics) probes in the
     water, on the side wall's face at mid-depth, on the floor's face and in the corner read
-    ρ0 g (H − z) within 1.5 % (the paper's rule read 2.5-3.5 % low on the faces); the largest
+    ρ0 g (H − z) within 1.5 % (the paper's rule read 2.5-3.5 % low on the faces), and a force
+    probe over the side wall's face the ½ ρ0 g H² its pressure integrates to; the largest
     speed stays under 1 % of √(gH); and the level the water's volume gives, Σ m/ρ over the
     tank's width, stays within 0.1 dx of H (its density neither drains nor gathers)."""
     from fluid.probes import Probe
@@ -25,15 +26,18 @@ def test_still_tank_holds_hydrostatic_pressure_at_rest():
     H, g, rho0 = 0.5, scene["run"]["gravity"], scene["fluid"]["rho0"]
     probes = [next(p for p in sim.probes if p.name == "bottom"), Probe("side", "pressure", 0.0, 0.25),
               Probe("floor", "pressure", 0.5, 0.0), Probe("corner", "pressure", 0.0, 0.0)]
-    speeds, pressures = [], []
+    wall = Probe("wall", "force", 0.0, 0.0, z_top=0.6)
+    speeds, pressures, force = [], [], []
     while sim.t < 1.5:
         sim.step()
         if sim.t > 1.0:
             speeds.append(f.max_speed())
             pressures.append([p.sample(f) for p in probes])
+            force.append(wall.sample(f))
     read = np.mean(pressures, axis=0)
     expected = np.array([rho0 * g * (H - p.z) for p in probes])
     np.testing.assert_allclose(read, expected, rtol=0.015)
+    assert np.mean(force) == pytest.approx(0.5 * rho0 * g * H * H, rel=0.015)     # the side wall's ½ ρ g H²
     assert max(speeds) < 0.01 * math.sqrt(g * H)
     P = f.particles
     water = P.kind == 0
