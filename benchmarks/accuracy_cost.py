@@ -248,43 +248,41 @@ class Case:
     level: str = "dx (m)"
 
 
-# What the runs of 2026-12-16 show, case by case (written from their table: rewrite it when
+# What the runs of 2026-12-17 show, case by case (written from their table: rewrite it when
 # the numbers change), and how they were run.
-CONDITIONS = ("The runs of 2026-12-16 shared the two cores with one other single-threaded job throughout "
-              "(load average 1-2), so their wall times are those of one core with a neighbour.")
+RUNS = "2026-12-17"
+CONDITIONS = ("The runs of 2026-12-17 shared the two cores with other single-threaded jobs most of the time "
+              "(load average 1-2.5), so their wall times are those of one core with a neighbour.")
 READING = {
-    "hydrostatic": "Every option converges at order 1.5-2 down to dx = 0.02 m (H/dx = 25), where all reach about "
-                   "0.5 %; below that only riemann+CSPM keeps converging (0.23 % at dx = 0.01 m, 55 s), the others "
-                   "level off at 0.5 %. For 1 % the cheapest is riemann without CSPM, cubic, dx = 0.02 m (7 s); "
-                   "for better than 0.5 % riemann+CSPM at dx = 0.01 m. The classic scheme's artificial viscosity "
-                   "lets the tank move most (largest speed 4 % of √(gH) at dx = 0.01 m against < 0.1 % for the "
-                   "Riemann runs). Over a long time the cubic runs pair up (docs/stability.md).",
-    "dam_break": "The front against Martin & Moyce is closest at dx = 0.02 m for every option (4-7 % RMS) and then "
-                 "moves ahead of the experiment as dx falls (8-12 % at dx = 0.005 m, as PySPH's WCSPH does: "
-                 "references.md §3), so the cheapest good run is a coarse one: classic/cubic at dx = 0.02 m (0.7 s, "
-                 "4.0 %). The front speed, a quantity the scheme converges in, falls to within 1.6-4 % of the "
-                 "experiment's at dx = 0.005 m at order 1 (riemann+CSPM/cubic closest); the Wendland kernel "
-                 "(h = 2 dx) smears the front and needs about one more halving for the same speed error.",
-    "standing_wave": "This is the case where the options part most. The Wendland kernel without CSPM (riemann "
-                     "with β_min = 0 or classic) converges at order 1.2-1.4 and reaches 3 % at the antinode with "
-                     "d/dx = 8 (riemann/wendland, dx = 0.025 m, 18 s) or d/dx = 16 (classic/wendland, 3 %, "
-                     "104 s); the cubic spline without CSPM converges more slowly (9-13 % at dx = 0.0125 m). With "
-                     "CSPM the runs do not converge (riemann+CSPM/cubic 5.5 % at dx = 0.025 m, 35 % at "
-                     "0.0125 m): CSPM without dissipation lets the particles crowd (docs/wavemaker.md). "
-                     "Recommendation for waves: riemann, β_min = 0, no CSPM, Wendland, h = 2 dx (the flume cases' "
-                     "settings), at least 8 particles per depth and H/dx ≥ 2. The node range needs the finest "
-                     "level (0.25-0.31 H at dx = 0.0125 m, second order alone leaving about 0.25 H).",
-    "floating_box": "The draft does not converge in this ladder: its error wanders between 3 and 30 % with no "
-                    "order. The options with CSPM come closest at dx ≤ 0.025 m (riemann+CSPM/Wendland 5-9 %, "
-                    "riemann+CSPM/cubic 7-11 %); every option without CSPM floats the box about 17-20 % too high "
-                    "at dx ≤ 0.025 m (draft 0.041 m against 0.05 m): without the kernel-gradient correction the "
-                    "pressure force on the body's boundary particles comes out too large, the same for both "
-                    "kernels and both schemes. The coarse levels' small errors (classic/cubic 2.8 % at "
-                    "dx = 0.1 m, a box one particle high) are chance. Recommendation: CSPM for floating and "
-                    "submerged bodies; the flume settings (no CSPM) overestimate the fluid force on blocks.",
-    "dem_restitution": "The restitution of the no-tension law is met to 0.15 % at the DEM's own step and "
-                       "converges at order 0.8 to 0.014 % at a sixteenth of it; the cost is a few ms either way: "
-                       "the default step is enough.",
+    "hydrostatic": "Every option reaches 0.5-1.2 % at dx = 0.02 m (H/dx = 25). Below that riemann+CSPM keeps "
+                   "converging (0.20 % with the cubic spline, 0.38 % with Wendland at dx = 0.01 m) and riemann/cubic "
+                   "reaches 0.29 %; the defaults (riemann/Wendland, h = 2 dx) and the classic runs level off at "
+                   "0.5-0.6 %. For 1 % the cheapest is riemann/cubic or riemann/Wendland at dx = 0.02 m (21 s). The "
+                   "largest speed after start-up: 1.2 % of √(gH) with the defaults at dx = 0.02 m and 0.66 % at "
+                   "0.01 m, 0.2-0.5 % for classic/Wendland, 3-6 % with CSPM.",
+    "dam_break": "The front against Martin & Moyce is closest at the coarse levels (4-8 % RMS at dx = 0.02-0.04 m "
+                 "for every option) and then moves ahead of the experiment as dx falls (12-15 % at dx = 0.005 m, "
+                 "as PySPH's WCSPH does: references.md §3). The front speed, which the scheme converges in, is "
+                 "within 1.2 % of the experiment's with the defaults at dx = 0.01 and 0.005 m, 3.4 % for "
+                 "riemann/cubic and 3.9-5.6 % for the classic scheme at 0.005 m. Riemann with CSPM goes unstable "
+                 "early (t = 0.15-0.24 s, a particle leaves the density band) at dx = 0.01 m with the cubic "
+                 "spline and at 0.005 m with both kernels.",
+    "standing_wave": "This is the case where the options part most. dx = 0.1 m is refused by the scene checks "
+                     "(H/dx = 0.4). The defaults (riemann/Wendland, β_min = 0) are within 8.8 % at d/dx = 4, "
+                     "0.15 % at d/dx = 8 and 3.4 % at d/dx = 16 (node 0.26 H, second order alone leaving about "
+                     "0.25 H), the closest at every level; classic/Wendland reaches 4.6 % at d/dx = 16, the cubic "
+                     "spline without CSPM 10-15 %. With CSPM riemann/cubic goes unstable at every level and "
+                     "riemann+CSPM/Wendland is 11 % off at d/dx = 16: CSPM without dissipation lets the particles "
+                     "crowd (docs/wavemaker.md).",
+    "floating_box": "Without CSPM every option floats the box 13-15 % too high at dx ≤ 0.025 m (the draft "
+                    "0.042-0.044 m against 0.05 m), the same for both kernels and both schemes and not falling "
+                    "from 0.025 to 0.0125 m; with CSPM the draft is within 1.3-1.5 % at dx = 0.025 m and 3.3 % at "
+                    "0.0125 m (Wendland; riemann+CSPM/cubic goes unstable there). The coarse levels (a box one or "
+                    "two particles high) are chance. This is the floating-body limit of the defaults that "
+                    "docs/fluid.md states.",
+    "dem_restitution": "The restitution of the no-tension law is met to 0.28 % at the DEM's own step (a tenth of "
+                       "the contact time, docs/solids.md) and to 0.04-0.14 % at its halves; the cost is a few ms "
+                       "either way: the default step is enough.",
     "dem_sliding": "Coulomb sliding is exact to round-off at every step (pybullet's friction cone): nothing to "
                    "converge; the default step is enough.",
 }
@@ -487,7 +485,7 @@ def report(rows, out, total_wall, argv):
     lines = ["# Accuracy against cost", "",
              f"`benchmarks/accuracy_cost.py{' ' + ' '.join(argv) if argv else ''}` (also `sphdem bench accuracy`), "
              f"{when}, on {machine()}. {this}The timed loops of the table sum to "
-             f"{sum(r.wall_s for r in rows) / 60:.1f} min. {CONDITIONS}", "",
+             f"{sum(r.wall_s for r in rows if math.isfinite(r.wall_s)) / 60:.1f} min. {CONDITIONS}", "",
              "Every case with a known reference (references.md) is run over a ladder of resolutions (each spacing half "
              "the last) with each fluid option: the Riemann scheme (β_min as the case has it: 0.2, 0 in the flume) "
              "with CSPM (`fluid.correction=\"cspm\"`), without (`\"none\"`), and the classic scheme (artificial "
@@ -525,7 +523,7 @@ def report(rows, out, total_wall, argv):
                          + (f"{best.error:.3g} | {best.level:g} | {best.wall_s:.3g} |" if best else "- | - | - |"))
         rec = recommendation(mine)
         if name in READING:
-            lines += ["", f"**Reading** (of the runs of 2026-12-16): {READING[name]}"]
+            lines += ["", f"**Reading** (of the runs of {RUNS}): {READING[name]}"]
         lines += ["", "Cheapest run reaching each error level (option at spacing, wall time), from the table:", ""]
         lines += [f"- {line}" for line in rec] or ["- no run finished"]
         lines.append("")
