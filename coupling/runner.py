@@ -138,7 +138,10 @@ class Simulation:
                          f"h = {f.h:.4g} m, c0 = {f.c0:.4g} m/s, scheme {c.scheme}"
                          f"{' (beta_min %g)' % c.beta_min if c.scheme == 'riemann' else ''}"
                          f" + {c.correction}, kernel {c.kernel}, walls {c.wall_rule}"
-                         f"{', shifting %g' % c.shifting if c.shifting > 0 else ''}")
+                         f"{', shifting %g' % c.shifting if c.shifting > 0 else ''}"
+                         f"{', viscosity %g m2/s' % c.viscosity if c.viscosity > 0 else ''}"
+                         f"{', turbulence %s' % c.turbulence if c.turbulence != 'none' else ''}"
+                         f"{', periodic in x over %g..%g m' % c.periodic if c.periodic else ''}")
         if self.solids is not None:
             w = self.solids
             parts.append(f"DEM: {len(w.names)} blocks ({sum(len(s.radii) for s in w.shapes)} spheres), "

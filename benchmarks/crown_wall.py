@@ -1,0 +1,138 @@
+"""Crown-wall impact measures of breakwater runs and whether they converge: for each run (an
+output of cases/breakwater.toml, whatever its dx, c0_factor and turbulence) and at points
+p8-p10 and the force probe `crown` on the crown wall's front face, per wave (windows of one
+period from t = 10 s, when the wave train at the slope is steady):
+
+- the peak after a 10 ms running mean (Pa; N/m for the face),
+- the impulse, ∫ p dt over the wave's period (Pa s; N s/m),
+
+their medians and spreads (25-75 % of the waves) over the waves, against the paper's
+measured peaks at p8-p10 (2.05 / 0.8 / 0.4 kPa). Between runs that differ in one of dx or c0
+only, a measure converges where it changes by under 15 % between the two finest spacings and
+between the two stiffest c0. Writes docs/validation/crown_wall.md.
+
+    sphdem run cases/breakwater.toml -o bw02.h5 --set fluid.dx=0.02           # each member
+    sphdem run cases/breakwater.toml -o bw02s.h5 --set fluid.dx=0.02 --set 'fluid.turbulence="sps"'
+    python benchmarks/crown_wall.py bw02.h5 bw02s.h5 ...
+"""
+import argparse
+import datetime
+import sys
+import tomllib
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from coupling.summary import per_wave_impulses, per_wave_peaks, running_mean  # noqa: E402
+
+SETTLED = 10.0                      # s: from when the wave train at the slope is steady
+FILTER = 0.010                      # s: running mean before the peaks are taken
+POINTS = ("p8", "p9", "p10", "crown")
+MEASURED = {"p8": 2050.0, "p9": 800.0, "p10": 400.0}      # Pa, the paper's experiment
+CONVERGED = 0.15
+
+
+def member(path):
+    """The run's settings and, per instrument, the per-wave peaks and impulses."""
+    with h5py.File(path) as f:
+        scene = tomllib.loads(f.attrs["scene"])
+        fl, wm = scene["fluid"], scene["wavemaker"]
+        row = {"file": Path(path).name, "dx": fl["dx"], "c0_factor": fl.get("c0_factor", 10.0),
+               "turbulence": fl.get("turbulence", "none"), "t_end": float(f["run/t"][-1]),
+               "status": f.attrs["status"]}
+        for name in POINTS:
+            if name not in f["probes"]:                   # a run from before the probe existed
+                row[name] = (np.empty(0), np.empty(0))
+                continue
+            g = f[f"probes/{name}"]
+            t, p = g["t"][:], g["value"][:]
+            p = running_mean(p, max(1, round(FILTER / float(np.median(np.diff(t))))))
+            row[name] = (per_wave_peaks(t, p, wm["T"], SETTLED), per_wave_impulses(t, p, wm["T"], SETTLED))
+    return row
+
+
+def stat(values):
+    """(median, 25 %, 75 %) of the per-wave values."""
+    return tuple(float(np.quantile(values, q)) for q in (0.5, 0.25, 0.75)) if len(values) else (np.nan,) * 3
+
+
+def changes(rows, key, which):
+    """For the pairs of runs that differ only in ``key`` (dx or c0_factor), the relative change
+    of the median of measure ``which`` (0 peak, 1 impulse) between the two finest (dx) or
+    stiffest (c0) of each group: {(group, instrument): change}."""
+    other = [k for k in ("dx", "c0_factor", "turbulence") if k != key]
+    groups = {}
+    for r in rows:
+        groups.setdefault(tuple(r[k] for k in other), []).append(r)
+    out = {}
+    for group, members in groups.items():
+        members = sorted(members, key=lambda r: r[key], reverse=(key == "c0_factor"))
+        if len(members) >= 2:
+            a, b = members[0], members[1]             # the finest (stiffest) and the next
+            for name in POINTS:
+                ma, mb = stat(a[name][which])[0], stat(b[name][which])[0]
+                out[(dict(zip(other, group)), name)] = (a[key], b[key], abs(ma - mb) / abs(ma) if ma else np.nan)
+    return out
+
+
+def report(rows):
+    lines = ["# Crown-wall impacts: measures and their convergence", "",
+             f"`benchmarks/crown_wall.py` ({datetime.date.today()}): runs of cases/breakwater.toml, per wave from "
+             f"t = {SETTLED:g} s (windows of one period), at points p8-p10 and over the crown wall's front face (the "
+             f"force probe `crown`, N/m): the peak after a {1e3 * FILTER:g} ms running mean and the impulse ∫ p dt over "
+             "the period; median and, in brackets, the 25-75 % spread over the waves. Measured: the paper's "
+             "experiment (docs/references.md §2).", "",
+             "| run | dx (m) | c0/√(gd) | turbulence | to t (s) | waves | "
+             + " | ".join(f"{n} peak" for n in POINTS) + " | " + " | ".join(f"{n} impulse" for n in POINTS) + " |",
+             "|" + "---|" * (6 + 2 * len(POINTS))]
+    for r in rows:
+        peaks = [stat(r[n][0]) for n in POINTS]
+        imps = [stat(r[n][1]) for n in POINTS]
+        unit = lambda n, v: f"{v / 1e3:.2f}" if n != "crown" else f"{v:.0f}"          # noqa: E731
+        lines.append(f"| {r['file']} | {r['dx']:g} | {r['c0_factor']:g} | {r['turbulence']} | {r['t_end']:.1f} | "
+                     f"{len(r['p8'][0])} | "
+                     + " | ".join(f"{unit(n, s[0])} ({unit(n, s[1])}-{unit(n, s[2])})" for n, s in zip(POINTS, peaks))
+                     + " | " + " | ".join(f"{s[0]:.1f} ({s[1]:.1f}-{s[2]:.1f})" for s in imps) + " |")
+    lines += ["", "Peaks in kPa at p8-p10 and N/m on the face; impulses in Pa s and N s/m.", "",
+              "| measured peak (kPa) | " + " | ".join(f"{n}: {MEASURED[n] / 1e3:g}" for n in MEASURED) + " |",
+              "|---|---|---|---|", ""]
+    lines += ["## Against the measured peaks", "",
+              "| run | " + " | ".join(f"{n} median peak / measured" for n in MEASURED) + " |",
+              "|---|" + "---|" * len(MEASURED)]
+    for r in rows:
+        lines.append(f"| {r['file']} | " + " | ".join(f"{stat(r[n][0])[0] / MEASURED[n]:.2f}" for n in MEASURED) + " |")
+    lines += ["", "## Convergence", "",
+              f"A measure converges where its median changes by under {100 * CONVERGED:g} % between the two finest "
+              "spacings (the other settings equal) and between the two stiffest c0.", ""]
+    found = False
+    for key, label in (("dx", "spacing"), ("c0_factor", "c0")):
+        for which, measure in ((0, "peak"), (1, "impulse")):
+            for (group, name), (a, b, change) in changes(rows, key, which).items():
+                found = True
+                verdict = "converges" if change < CONVERGED else "does not converge"
+                lines.append(f"- {label} {a:g} against {b:g} ({', '.join(f'{k} {v}' for k, v in group.items())}): "
+                             f"{name} {measure} changes by {100 * change:.0f} %: {verdict}.")
+    if not found:
+        lines.append("- No two runs differ in dx or c0 alone yet: the ladder (dx = 0.02, 0.014, 0.01 m; "
+                     "c0_factor 10, 15, 20; turbulence none and sps) is still to be run.")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("runs", nargs="+", help="outputs of cases/breakwater.toml")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "validation" / "crown_wall.md"))
+    a = ap.parse_args(argv)
+    rows = sorted((member(p) for p in a.runs), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"]))
+    text = report(rows)
+    Path(a.out).write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
