@@ -81,7 +81,7 @@ def build_fluid(scene, path="<scene>", moving=(), bodies=()):
     except ValueError as err:
         raise SceneError(f"{path}: [fluid] {err}") from None
     if config.periodic:
-        _check_periodic(scene, path, config.periodic)
+        _check_periodic(scene, path, config)
     placement.check_memory(blocks, walls, config, path)
     placement.check_bodies(walls, bodies)
     placement.check_probes(scene, path, walls, bodies)
@@ -100,11 +100,18 @@ def build_fluid(scene, path="<scene>", moving=(), bodies=()):
     return solver, _probes(scene, path, solver, blocks)
 
 
-def _check_periodic(scene, path, periodic):
-    """A domain periodic in x holds its water and walls within one period, has no tank (its
-    side walls would stand at the seam) and no paddle."""
-    x0, x1 = periodic
+def _check_periodic(scene, path, config):
+    """A domain periodic in x spans at least three neighbour radii (the wrapped cells), holds
+    its water and walls within one period, has no tank (its side walls would stand at the
+    seam) and no paddle."""
+    from fluid.kernels import SUPPORT
+
+    x0, x1 = config.periodic
     where = f"{path}: [fluid] periodic = [{x0:g}, {x1:g}]"
+    radius = SUPPORT * config.h * (1.0 + config.skin)
+    if x1 - x0 < 3 * radius:
+        raise SceneError(f"{where}: the period must span at least three neighbour radii, 3 (2h)(1 + skin) = "
+                         f"{3 * radius:.4g} m at dx = {config.dx:g} m")
     if "wavemaker" in scene:
         raise SceneError(f"{where}: a paddle needs a flume with ends; leave out [wavemaker] or periodic")
     for n, b in enumerate(scene["fluid"]["block"]):

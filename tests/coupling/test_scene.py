@@ -24,9 +24,11 @@ def _run(tmp_path, scene_path, *extra):
     (("[[wall]]", "[[fluid.block]]\nx0 = 0.2\nx1 = 0.4\nz0 = 0.1\nz1 = 0.3\n\n[[wall]]"),
      "[[fluid.block]] #2: overlaps [[fluid.block]] #1 over x 0.2..0.4 m, z 0.1..0.2 m"),
     (("dx = 0.04", "dx = 0.04\nperiodic = [0.4, 0.0]"), "[fluid] periodic: must be [x0, x1] with x1 > x0, got [0.4, 0.0]"),
-    (("dx = 0.04", "dx = 0.04\nperiodic = [0.0, 0.3]"),
-     "[fluid] periodic = [0, 0.3]: [[fluid.block]] #1 (x 0..0.4 m) reaches outside the period"),
     (("dx = 0.04", "dx = 0.04\nperiodic = [0.0, 0.4]"),
+     "[fluid] periodic = [0, 0.4]: the period must span at least three neighbour radii, 3 (2h)(1 + skin) = 0.528 m"),
+    (("dx = 0.04", "dx = 0.02\nperiodic = [0.0, 0.3]"),
+     "[fluid] periodic = [0, 0.3]: [[fluid.block]] #1 (x 0..0.4 m) reaches outside the period"),
+    (("dx = 0.04", "dx = 0.02\nperiodic = [0.0, 0.4]"),
      "[fluid] periodic = [0, 0.4]: [[wall]] #1 is a tank, whose side walls would stand at the seam"),
 ])
 def test_bad_scene_exits_2_with_message_and_no_file(tmp_path, capsys, edit, expect):
