@@ -75,7 +75,7 @@ def changes(rows, key, which):
             a, b = members[0], members[1]             # the finest (stiffest) and the next
             for name in POINTS:
                 ma, mb = stat(a[name][which])[0], stat(b[name][which])[0]
-                out[(dict(zip(other, group)), name)] = (a[key], b[key], abs(ma - mb) / abs(ma) if ma else np.nan)
+                out[(tuple(zip(other, group)), name)] = (a[key], b[key], abs(ma - mb) / abs(ma) if ma else np.nan)
     return out
 
 
@@ -113,9 +113,12 @@ def report(rows):
         for which, measure in ((0, "peak"), (1, "impulse")):
             for (group, name), (a, b, change) in changes(rows, key, which).items():
                 found = True
+                head = f"- {label} {a:g} against {b:g} ({', '.join(f'{k} {v}' for k, v in group)}): {name} {measure}"
+                if not np.isfinite(change):
+                    lines.append(f"{head}: not measured in both runs.")
+                    continue
                 verdict = "converges" if change < CONVERGED else "does not converge"
-                lines.append(f"- {label} {a:g} against {b:g} ({', '.join(f'{k} {v}' for k, v in group.items())}): "
-                             f"{name} {measure} changes by {100 * change:.0f} %: {verdict}.")
+                lines.append(f"{head} changes by {100 * change:.1f} %: {verdict}.")
     if not found:
         lines.append("- No two runs differ in dx or c0 alone yet: the ladder (dx = 0.02, 0.014, 0.01 m; "
                      "c0_factor 10, 15, 20; turbulence none and sps) is still to be run.")
