@@ -89,6 +89,6 @@ def test_the_papers_flume_runs(tmp_path):
                  "--set", "run.t_end=0.016"]) == 0
     with h5py.File(out) as f:
         assert f.attrs["status"] == "complete"
-        assert sorted(f["probes"]) == sorted([f"p{k}" for k in range(1, 11)] + ["eta6.0", "eta7.5", "eta8.3"])
+        assert sorted(f["probes"]) == sorted([f"p{k}" for k in range(1, 11)] + ["eta6.0", "eta7.5", "eta8.3", "crown"])
         assert len(f["bodies"]) == 11
         assert all(len(f["probes"][n]["t"]) > 5 for n in f["probes"])
