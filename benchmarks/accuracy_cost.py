@@ -49,6 +49,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from dam_break import T_EXP, Z_EXP  # noqa: E402  (Martin & Moyce's series)
+from machine import cpu_model  # noqa: E402
 
 from coupling.flume import D as FLUME_D, H as FLUME_H, T as FLUME_T, return_time, standing_flume  # noqa: E402
 from coupling.runner import Simulation  # noqa: E402
@@ -412,10 +413,7 @@ def pct(x):
 def machine():
     import numba
 
-    model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                  if line.startswith("model name")), platform.processor()) if Path("/proc/cpuinfo").exists() \
-        else platform.processor()
-    return (f"{platform.platform()}, {model}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+    return (f"{platform.platform()}, {cpu_model()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
             f"numba {numba.__version__} with {numba.get_num_threads()} thread(s)")
 
 

@@ -29,6 +29,8 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
+from machine import cpu_model
+
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater.toml"
 OUT = ROOT / "benchmarks" / "results" / "coupled.md"
@@ -131,13 +133,11 @@ def run_subprocess(source, dx, mode, threads):
 
 
 def report(rows, threads):
-    cpu = subprocess.run(["sh", "-c", "lscpu | grep 'Model name' | cut -d: -f2"], capture_output=True,
-                         text=True).stdout.strip()
     lines = [
         "# Where a coupled step's time goes",
         "",
         f"`benchmarks/coupled.py`, measured {datetime.date.today()} on {platform.node()}: "
-        f"{cpu or platform.processor()}, {os.cpu_count()} cores, {threads} numba thread(s), "
+        f"{cpu_model()}, {os.cpu_count()} cores, {threads} numba thread(s), "
         f"Python {platform.python_version()}. Case cases/breakwater.toml at each dx, through the loop of "
         "`sphdem run` (probes every step, body series, output), timed after the warm-up steps. "
         "`fixed blocks`: the same scene with every block fixed (walls to the water, no DEM). "

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import numba
+from machine import cpu_model
 
 from coupling.runner import Simulation
 from coupling.scene import load_scene
@@ -126,12 +127,10 @@ def main():
     skins = measure_skins(2)
     for k, n, ms, per in skins:
         print(f"flume skin {k}: {ms:.1f} ms/step, {per:.2f} builds/step", flush=True)
-    cpu = subprocess.run(["sh", "-c", "lscpu | grep 'Model name' | cut -d: -f2"], capture_output=True,
-                         text=True).stdout.strip()
     lines = [
         "# Fluid throughput",
         "",
-        f"Measured {datetime.date.today()} on {platform.node()}: {cpu or platform.processor()}, "
+        f"Measured {datetime.date.today()} on {platform.node()}: {cpu_model()}, "
         f"{numba.config.NUMBA_NUM_THREADS} cores, Python {platform.python_version()}, numba {numba.__version__}.",
         f"Scene: cases/hydrostatic_tank.toml widened to 2.0 m at dx = 0.005 m; {STEPS} steps timed after two "
         "warm-up steps. A step is two rate evaluations, the neighbour-table update (rebuilt when a particle has "
