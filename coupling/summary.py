@@ -96,10 +96,15 @@ def running_mean(p, samples):
     return np.convolve(p, np.ones(samples) / samples, mode="same")
 
 
-def per_wave_peaks(t, p, period, t0):
-    """The peak of ``p`` in each whole period from ``t0``: windows [t0 + nT, t0 + (n+1)T)."""
+def wave_windows(t, period, t0):
+    """Masks of ``t`` for each whole period from ``t0``: windows [t0 + nT, t0 + (n+1)T)."""
     starts = np.arange(t0, t[-1] - period + 1e-9, period) if t.size else []
-    return np.array([p[(t >= a) & (t < a + period)].max() for a in starts])
+    return [(t >= a) & (t < a + period) for a in starts]
+
+
+def per_wave_peaks(t, p, period, t0):
+    """The peak of ``p`` in each whole period from ``t0`` (``wave_windows``)."""
+    return np.array([p[w].max() for w in wave_windows(t, period, t0)])
 
 
 def event_peaks(p, dt, period):
@@ -112,9 +117,8 @@ def event_peaks(p, dt, period):
 
 
 def per_wave_impulses(t, p, period, t0):
-    """∫ p dt over each whole period from ``t0`` (the windows of ``per_wave_peaks``), trapezoid rule."""
-    starts = np.arange(t0, t[-1] - period + 1e-9, period) if t.size else []
-    return np.array([np.trapezoid(p[w], t[w]) for w in ((t >= a) & (t < a + period) for a in starts)])
+    """∫ p dt over each whole period from ``t0`` (``wave_windows``), trapezoid rule."""
+    return np.array([np.trapezoid(p[w], t[w]) for w in wave_windows(t, period, t0)])
 
 
 def _force(g, windows, filter_s):
