@@ -38,6 +38,16 @@ def plain(d, period):
     return d
 
 
+@njit(cache=True, inline="always")
+def columns(cx, ncx, period):
+    """The range of cell columns about column cx whose cells hold the neighbours: cx − 1 to
+    cx + 1, clipped to the grid, or through the seam of a periodic domain (a column c is then
+    c % ncx)."""
+    if period > 0.0:
+        return cx - 1, cx + 2
+    return max(cx - 1, 0), min(cx + 2, ncx)
+
+
 def separation(periodic: bool):
     """The ``separation`` part of a pair kernel: ``image`` for a periodic domain, else ``plain``."""
     return image if periodic else plain
@@ -118,12 +128,11 @@ def gather_neighbours(x, z, kind, radius, cell_of, order, cell_start, wet, ncx, 
     r2max = radius * radius
     width = nbr.shape[1]
     overflow = -1
-    wrap = period > 0.0
     for i in prange(x.size):
         c = cell_of[i]
         cx = c % ncx
         cz = c // ncx
-        lo, hi = (cx - 1, cx + 2) if wrap else (max(cx - 1, 0), min(cx + 2, ncx))
+        lo, hi = columns(cx, ncx, period)
         k = 0
         if kind[i] != FLUID:
             fluid_near = 0

@@ -6,7 +6,7 @@ import numpy as np
 from numba import njit
 
 from .kernels import KERNELS
-from .neighbours import image
+from .neighbours import columns, image
 from .particles import FLUID
 from .specialise import specialise
 
@@ -18,7 +18,7 @@ def fluid_sums_template(px, pz, x, z, rho, p, m, kind, h, xmin, zmin, cell, ncx,
     periodic in x (``period`` > 0). Part: ``kernel``."""
     cx = int((px - xmin) / cell)
     cz = int((pz - zmin) / cell)
-    lo, hi = (cx - 1, cx + 2) if period > 0.0 else (max(cx - 1, 0), min(cx + 2, ncx))
+    lo, hi = columns(cx, ncx, period)
     vol = 0.0
     pressed = 0.0
     pres = 0.0
