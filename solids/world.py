@@ -82,6 +82,7 @@ class DemWorld:
         pb.setGravity(0.0, 0.0, -self.gravity, physicsClientId=self._client)
         pb.setPhysicsEngineParameter(deterministicOverlappingPairs=1, contactSlop=0.0, physicsClientId=self._client)
         self._h = self._dt = self._gamma = None
+        self._substeps = 1
         self.names, self.shapes, self._ids = [], [], []
         self.density, self.mass, self.inertia = np.zeros(0), np.zeros(0), np.zeros(0)
         self._spheres = []          # world sphere centres and radii of each block, for the start checks
@@ -226,27 +227,28 @@ class DemWorld:
         self._external = np.array(f)
 
     def step(self, dt):
-        """Advance by dt in n = ceil(dt / self.dt) equal substeps; returns n."""
+        """Advance by dt in n = ceil(dt / self.dt) equal substeps; returns n. One pybullet
+        call: it takes the n substeps itself (numSubSteps) and holds the external forces,
+        applied once at the centres of mass, through all of them."""
         if not dt > 0.0:
             raise ValueError(f"step: dt must be positive, got {dt!r}")
         if self._gamma is None:
             self._gamma = damping_offset(self.contact, self.lightest_pair(), self.dt)
             self._h = None
-        n = max(1, int(np.ceil(dt / self.dt - 1e-9)))
+        n = self._substeps = max(1, int(np.ceil(dt / self.dt - 1e-9)))
         h = dt / n
         if h != self._h:
             self._set_substep(h)
         ext, self._external = self._external, None
         cid, s = self._client, self._state
-        loaded = [] if ext is None else [(i, self._ids[i], [ext[0, i], 0.0, ext[1, i]], [0.0, -ext[2, i], 0.0])
-                                         for i in np.flatnonzero(np.any(ext != 0.0, axis=0))]
-        for k in range(n):
-            for i, body, force, torque in loaded:
-                # at the centre of mass as it is now: pybullet adds (point - centre) x force
-                at = [s.x[i], 0.0, s.z[i]] if k == 0 else pb.getBasePositionAndOrientation(body, physicsClientId=cid)[0]
-                pb.applyExternalForce(body, -1, force, at, pb.WORLD_FRAME, physicsClientId=cid)
-                pb.applyExternalTorque(body, -1, torque, pb.WORLD_FRAME, physicsClientId=cid)
-            pb.stepSimulation(physicsClientId=cid)
+        pb.setPhysicsEngineParameter(fixedTimeStep=dt, numSubSteps=n, physicsClientId=cid)
+        if ext is not None:
+            for i in np.flatnonzero(np.any(ext != 0.0, axis=0)):
+                body = self._ids[i]
+                pb.applyExternalForce(body, -1, [ext[0, i], 0.0, ext[1, i]], [s.x[i], 0.0, s.z[i]], pb.WORLD_FRAME,
+                                      physicsClientId=cid)
+                pb.applyExternalTorque(body, -1, [0.0, -ext[2, i], 0.0], pb.WORLD_FRAME, physicsClientId=cid)
+        pb.stepSimulation(physicsClientId=cid)
         self._read_state()
         self._spheres = None        # moved: the start checks recompute them
         new = self._state
@@ -291,14 +293,15 @@ class DemWorld:
 
     def wall_force(self, name=None):
         """Force (fx, fz) that the blocks press on the walls (all, or the one named)
-        in the last substep, from pybullet's contact impulses."""
+        in the last substep, from pybullet's contact impulses. pybullet reports each as its
+        last substep's impulse over the whole call's time step: times the substeps n."""
         walls = self._walls.values() if name is None else [self._walls[name]]
         total = np.zeros(3)
         for _, ids in walls:
             for body in ids:
                 for c in pb.getContactPoints(bodyA=body, physicsClientId=self._client):
                     total += c[9] * np.array(c[7]) - c[10] * np.array(c[11]) - c[12] * np.array(c[13])
-        return total[0], total[2]
+        return self._substeps * total[0], self._substeps * total[2]
 
     def spheres(self):
         """World centres (n, 2), radii (n,) and block index (n,) of every sphere at
@@ -337,10 +340,9 @@ class DemWorld:
                           rollingFriction=0.0, spinningFriction=0.0, physicsClientId=self._client)
 
     def _set_substep(self, h):
-        """Use substep h: pybullet's step, and c_n - gamma k_n h as the damping it is
-        given (``contact.damping_offset``: its backward-Euler contact damps by ~k_n h)."""
+        """Use substep h: c_n - gamma k_n h as the damping pybullet is given
+        (``contact.damping_offset``: its backward-Euler contact damps by ~k_n h)."""
         self._h = h
-        pb.setPhysicsEngineParameter(fixedTimeStep=h, numSubSteps=0, physicsClientId=self._client)
         for body in self._ids + [b for _, ids in self._walls.values() for b in ids]:
             self._set_contact(body)
 
