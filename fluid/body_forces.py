@@ -38,7 +38,7 @@ def body_force_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, ug, w
                 wik, f = kernel(r, h)
                 if f == 0.0:
                     continue
-                sik, vx, vz = pair_wall(i, k, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+                sik = pair_wall(i, k, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)[0]
                 sx -= m[i] * sik * f * dx
                 sz -= m[i] * sik * f * dz
                 if laminar:

@@ -1,13 +1,23 @@
-"""Rates of change of density and velocity: one gather loop per particle over its
-neighbour row, written in phases (reset, add each pair, finish).
+"""Rates of change of density and velocity: one pass over the neighbour rows that
+evaluates each fluid-fluid pair once (for the partner of higher index) and adds its share
+to both particles, then a finish pass per particle.
 
-Pair functions return (s, vx, vz): the pair adds s ∇_iW_ij to the momentum sum and
-v·∇_iW_ij to the continuity sum. Because every term is linear in ∇_iW_ij, the CSPM
-correction (∇W → L_i⁻¹ ∇W, L_i constant over j) is applied once per particle in the
-finish phase: a_i = L_i⁻¹ A_i + B_i and dρ_i/dt = tr(L_i⁻¹ S_i), with A_i = Σ s ∇W over
-fluid neighbours, B_i the same over boundary neighbours (uncorrected, paper eq. 10) and
-S_i = Σ ∇W ⊗ v over all. Fluid-fluid and fluid-boundary pairs have separate pair
-functions; boundary particles gather continuity from fluid neighbours only (paper §1.3).
+Pair functions return (s, vx, vz, vxj, vzj): the pair adds s ∇_iW_ij to i's momentum sum
+and v·∇_iW_ij to its continuity sum; j, whose gradient is ∇_jW_ji = −∇_iW_ij, gets
+−(m_i/m_j) s ∇_iW_ij (the pair's forces are equal and opposite) and the continuity
+vj·∇_iW_ij. Because every term is linear in ∇W, the CSPM correction (∇W → L_i⁻¹ ∇W, L_i
+constant over j) is applied once per particle in the finish: a_i = L_i⁻¹ A_i + B_i and
+dρ_i/dt = tr(L_i⁻¹ S_i), with A_i = Σ s ∇W over fluid neighbours, B_i the same over
+boundary neighbours (uncorrected, paper eq. 10) and S_i = Σ ∇W ⊗ v over all. Fluid-fluid
+and fluid-boundary pairs have separate pair functions; a fluid-boundary pair is evaluated
+in the fluid particle's row. Boundary particles gather continuity from fluid neighbours
+only (paper §1.3), and only under the paper's wall rule, which reads their density: under
+the extrapolated rule a wall particle's density is the one its extrapolated pressure gives
+(boundary.py), so its row is skipped and its dρ/dt is 0.
+
+The threads split the particles into contiguous index ranges (the particles are kept in
+cell order, so each range is a region of the domain); a pair's share for a partner is
+added to the thread's own copy of the sums, and the finish adds the copies.
 
 Divisions are what a pair costs most: the pair functions and the loop divide by ρ_j in
 the one form 1/ρ_j (the compiler computes it once per pair), and divide by what is
@@ -16,6 +26,8 @@ fixed over a row (ρ_i, c0) through a reciprocal that is hoisted out of the row.
 import math
 from typing import NamedTuple
 
+import numba
+import numpy as np
 from numba import njit, prange
 
 from .kernels import KERNELS, SUPPORT
@@ -74,19 +86,23 @@ def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     inv_j = 1.0 / rho[j]
     vj = m[j] * inv_j
     k = 2.0 * rho[i] * vj
+    kj = 2.0 * rho[j] * m[i] * (1.0 / rho[i])
     s = -2.0 * vj * pstar * (1.0 / rho[i])
-    return s, k * (0.5 * (u[i] - u[j]) - q * ex), k * (0.5 * (w[i] - w[j]) - q * ez)
+    hx = 0.5 * (u[i] - u[j])
+    hz = 0.5 * (w[i] - w[j])
+    return s, k * (hx - q * ex), k * (hz - q * ez), kj * (hx + q * ex), kj * (hz + q * ez)
 
 
 @njit(cache=True, inline="always")
 def symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Paper eq. 6-7 (and eq. 10 against a wall): momentum −m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W,
-    continuity ρ_i V_j u_ij·∇W."""
+    continuity ρ_i V_j u_ij·∇W, and j's ρ_j V_i u_ji·∇_jW = ρ_j V_i u_ij·∇_iW."""
     inv_j = 1.0 / rho[j]
     vj = m[j] * inv_j
     k = rho[i] * vj
+    kj = rho[j] * m[i] * (1.0 / rho[i])
     s = -(m[j] * (p[i] * (1.0 / (rho[i] * rho[i]))) + vj * p[j] * inv_j)
-    return s, k * (u[i] - u[j]), k * (w[i] - w[j])
+    return s, k * (u[i] - u[j]), k * (w[i] - w[j]), kj * (u[i] - u[j]), kj * (w[i] - w[j])
 
 
 @njit(cache=True, inline="always")
@@ -105,12 +121,12 @@ def wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     docs/fluid.md). Only the normal approach is resisted: along
     the pair direction the term would act on the tangential velocity and brake the flow
     like friction."""
-    s, vx, vz = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    s, vx, vz, vxj, vzj = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
     if prm.extrapolated > 0.0 and dx * nx[j] + dz * nz[j] > 0.0:
         v = (u[j] - u[i]) * nx[j] + (w[j] - w[i]) * nz[j]
         if v > 0.0:
             s -= 2.0 * (m[j] / rho[j]) * min(6.0 * v, prm.c0) * v
-    return s, vx, vz
+    return s, vx, vz, vxj, vzj
 
 
 @njit(cache=True, inline="always")
@@ -135,15 +151,15 @@ def laminar_coefficient(i, j, f, r2, rho, m, eta2, prm):
 def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """Standard WCSPH (paper eq. 6-7) with Monaghan's artificial viscosity:
     momentum −m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W, continuity ρ_i V_j u_ij·∇W."""
-    s, vx, vz = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
-    return s + viscosity(i, j, dx, dz, r, u, w, rho, m, prm), vx, vz
+    s, vx, vz, vxj, vzj = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    return s + viscosity(i, j, dx, dz, r, u, w, rho, m, prm), vx, vz, vxj, vzj
 
 
 @njit(cache=True, inline="always")
 def classic_wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """The classic scheme against a wall: ``wall_pair`` plus the artificial viscosity."""
-    s, vx, vz = wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
-    return s + viscosity(i, j, dx, dz, r, u, w, rho, m, prm), vx, vz
+    s, vx, vz, vxj, vzj = wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    return s + viscosity(i, j, dx, dz, r, u, w, rho, m, prm), vx, vz, vxj, vzj
 
 
 @njit(cache=True, inline="always")
@@ -151,11 +167,13 @@ def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     """``classic_pair`` plus δ-SPH density diffusion (Molteni & Colagrossi 2009) between
     fluid particles, δ h c0 V_j ψ_ij·∇W with ψ_ij = 2(ρ_j − ρ_i − ρ^H_ji)(x_j − x_i)/r²; the
     hydrostatic part ρ^H_ji = ρ0 g (z_i − z_j)/c0² (linearised Tait) is taken out so that
-    a column at rest stays at rest."""
-    s, vx, vz = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    a column at rest stays at rest. j's share is the same with V_i: +δ h c0 V_i ψ_ij·∇_iW."""
+    s, vx, vz, vxj, vzj = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
     rh = (prm.rho0 * prm.g * (1.0 / (prm.c0 * prm.c0))) * (z[i] - z[j])
-    d = (2.0 * prm.delta * prm.h * prm.c0) * (m[j] * (1.0 / rho[j])) * (rho[j] - rho[i] - rh) / (r * r)
-    return s, vx - d * dx, vz - d * dz
+    d = (2.0 * prm.delta * prm.h * prm.c0) * (rho[j] - rho[i] - rh) / (r * r)
+    di = d * (m[j] * (1.0 / rho[j]))
+    dj = d * (m[i] * (1.0 / rho[i]))
+    return s, vx - di * dx, vz - di * dz, vxj + dj * dx, vzj + dj * dz
 
 
 @njit(cache=True, inline="always")
@@ -187,7 +205,21 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
             ixx * sxx + ixz * szx + izx * sxz + izz * szz)
 
 
-def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, wg, drho, ax, az, abx, abz):
+# The sums a particle gathers, one column each in the threads' copies: A (fluid pairs'
+# momentum, corrected by CSPM), B (boundary pairs'), C (its part from BODY particles),
+# S = Σ ∇W ⊗ v (continuity), L (the CSPM matrix), V (the viscous terms, uncorrected).
+AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZX, LZZ, VX, VZ = range(16)
+SUMS = 16
+
+
+def scratch(n, acc=None):
+    """The rates kernel's scratch for n particles and the present number of numba threads:
+    ``acc`` itself where it already has that shape."""
+    shape = (numba.get_num_threads(), n, SUMS)
+    return acc if acc is not None and acc.shape == shape else np.empty(shape)
+
+
+def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, wg, drho, ax, az, abx, abz, acc):
     """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
     particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
@@ -196,94 +228,150 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
     ``finish`` (the correction of the fluid-fluid sums), ``separation`` (along x: the nearest
     periodic image, or plain), and the constants ``laminar`` (the
     laminar viscous term, prm.nu, with (ug, wg) the velocity a boundary particle presents to
-    it) and ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of every particle;
-    fluid/viscosity.py). Boundary pairs keep the plain gradient (paper
-    eq. 10), so that their forces are pairwise equal and opposite; the viscous terms are
-    not corrected (they are not gradients)."""
+    it), ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of every particle;
+    fluid/viscosity.py), ``wall_continuity`` (boundary particles gather continuity: the
+    paper's wall rule; else their rows are skipped) and ``corrected`` (CSPM: the finish reads
+    all of S and L; else only tr S). Boundary pairs keep the plain gradient
+    (paper eq. 10), so that their forces are pairwise equal and opposite; the viscous terms
+    are not corrected (they are not gradients). ``acc``: scratch of shape (parts, n, SUMS),
+    one copy of the sums for each of the index ranges the threads take (``scratch``)."""
     h = prm.h
     r2max = (SUPPORT * h) ** 2
     eta2 = 0.01 * h * h
     txx, txz, tzz = tau
-    for i in prange(x.size):
-        fluid_i = kind[i] == FLUID
-        axx = 0.0
-        azz = 0.0
-        bxx = 0.0
-        bzz = 0.0
-        cxx = 0.0
-        czz = 0.0
-        sxx = 0.0
-        sxz = 0.0
-        szx = 0.0
-        szz = 0.0
-        lxx = 0.0
-        lxz = 0.0
-        lzx = 0.0
-        lzz = 0.0
-        vxx = 0.0                                    # the viscous terms, uncorrected
-        vzz = 0.0
-        for k in range(nn[i]):
-            j = nbr[i, k]
-            fluid_j = kind[j] == FLUID
-            if not (fluid_i or fluid_j):
+    n = x.size
+    parts = acc.shape[0]
+    for t in prange(parts):
+        a = acc[t]
+        a[:, :] = 0.0
+        for i in range(t * n // parts, (t + 1) * n // parts):
+            fluid_i = kind[i] == FLUID
+            if not (fluid_i or wall_continuity):
                 continue
-            dx = separation(x[i] - x[j], prm.period)
-            dz = z[i] - z[j]
-            r2 = dx * dx + dz * dz
-            if r2 >= r2max:                         # in the row's skin, beyond the support
-                continue
-            r = math.sqrt(r2)
-            wij, f = kernel(r, h)
-            if f == 0.0:
-                continue
-            gx = f * dx
-            gz = f * dz
-            if fluid_i and fluid_j:
-                s, vx, vz = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
-                axx += s * gx
-                azz += s * gz
-                if sps:
-                    ri = 1.0 / rho[i]
-                    rj = 1.0 / rho[j]
-                    kxx = m[j] * (txx[i] * ri + txx[j] * rj)
-                    kxz = m[j] * (txz[i] * ri + txz[j] * rj)
-                    kzz = m[j] * (tzz[i] * ri + tzz[j] * rj)
-                    vxx += kxx * gx + kxz * gz
-                    vzz += kxz * gx + kzz * gz
-            else:
-                s, vx, vz = pair_wall(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
-                bxx += s * gx
-                bzz += s * gz
-                if kind[j] == BODY:
-                    cxx += s * gx
-                    czz += s * gz
-            if laminar and fluid_i:
-                c = laminar_coefficient(i, j, f, r2, rho, m, eta2, prm)
-                uj = u[j] if fluid_j else ug[j]
-                wj = w[j] if fluid_j else wg[j]
-                vxx += c * (u[i] - uj)
-                vzz += c * (w[i] - wj)
-                if kind[j] == BODY:
-                    cxx += c * (u[i] - uj)
-                    czz += c * (w[i] - wj)
-            sxx += gx * vx
-            sxz += gx * vz
-            szx += gz * vx
-            szz += gz * vz
-            vj = m[j] * (1.0 / rho[j])
-            lxx -= vj * gx * dx
-            lxz -= vj * gx * dz
-            lzx -= vj * gz * dx
-            lzz -= vj * gz * dz
-        if fluid_i:
-            a_x, a_z, d = finish(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm)
-            ax[i] = a_x + bxx + vxx + prm.gx
-            az[i] = a_z + bzz + vzz - prm.g
+            axx = 0.0
+            azz = 0.0
+            bxx = 0.0
+            bzz = 0.0
+            cxx = 0.0
+            czz = 0.0
+            sxx = 0.0
+            sxz = 0.0
+            szx = 0.0
+            szz = 0.0
+            lxx = 0.0
+            lxz = 0.0
+            lzx = 0.0
+            lzz = 0.0
+            vxx = 0.0
+            vzz = 0.0
+            vi = m[i] * (1.0 / rho[i])
+            for k in range(nn[i]):
+                j = nbr[i, k]
+                fluid_j = kind[j] == FLUID
+                if not (fluid_i or fluid_j):
+                    continue
+                both = fluid_i and fluid_j
+                if both and j < i:                      # evaluated in j's row
+                    continue
+                dx = separation(x[i] - x[j], prm.period)
+                dz = z[i] - z[j]
+                r2 = dx * dx + dz * dz
+                if r2 >= r2max:                         # in the row's skin, beyond the support
+                    continue
+                r = math.sqrt(r2)
+                wij, f = kernel(r, h)
+                if f == 0.0:
+                    continue
+                gx = f * dx
+                gz = f * dz
+                vj = m[j] * (1.0 / rho[j])
+                if both:
+                    s, vx, vz, vxj, vzj = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+                    mx = 0.0                            # the viscous momentum of the pair on i
+                    mz = 0.0
+                    if sps:
+                        ri = 1.0 / rho[i]
+                        rj = 1.0 / rho[j]
+                        kxx = m[j] * (txx[i] * ri + txx[j] * rj)
+                        kxz = m[j] * (txz[i] * ri + txz[j] * rj)
+                        kzz = m[j] * (tzz[i] * ri + tzz[j] * rj)
+                        mx += kxx * gx + kxz * gz
+                        mz += kxz * gx + kzz * gz
+                    if laminar:
+                        c = laminar_coefficient(i, j, f, r2, rho, m, eta2, prm)
+                        mx += c * (u[i] - u[j])
+                        mz += c * (w[i] - w[j])
+                    axx += s * gx
+                    azz += s * gz
+                    back = -m[i] / m[j]                 # equal and opposite forces
+                    a[j, AX] += back * s * gx
+                    a[j, AZ] += back * s * gz
+                    if sps or laminar:
+                        vxx += mx
+                        vzz += mz
+                        a[j, VX] += back * mx
+                        a[j, VZ] += back * mz
+                    a[j, SXX] += gx * vxj
+                    a[j, SZZ] += gz * vzj
+                    if corrected:                       # the rest of S, and L, only CSPM reads
+                        a[j, SXZ] += gx * vzj
+                        a[j, SZX] += gz * vxj
+                        a[j, LXX] -= vi * gx * dx
+                        a[j, LXZ] -= vi * gx * dz
+                        a[j, LZX] -= vi * gz * dx
+                        a[j, LZZ] -= vi * gz * dz
+                else:
+                    s, vx, vz, vxj, vzj = pair_wall(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+                    bxx += s * gx
+                    bzz += s * gz
+                    if kind[j] == BODY:
+                        cxx += s * gx
+                        czz += s * gz
+                    if laminar and fluid_i:
+                        c = laminar_coefficient(i, j, f, r2, rho, m, eta2, prm)
+                        vxx += c * (u[i] - ug[j])
+                        vzz += c * (w[i] - wg[j])
+                        if kind[j] == BODY:
+                            cxx += c * (u[i] - ug[j])
+                            czz += c * (w[i] - wg[j])
+                sxx += gx * vx
+                sxz += gx * vz
+                szx += gz * vx
+                szz += gz * vz
+                lxx -= vj * gx * dx
+                lxz -= vj * gx * dz
+                lzx -= vj * gz * dx
+                lzz -= vj * gz * dz
+            a[i, AX] += axx
+            a[i, AZ] += azz
+            a[i, BX] += bxx
+            a[i, BZ] += bzz
+            a[i, CX] += cxx
+            a[i, CZ] += czz
+            a[i, SXX] += sxx
+            a[i, SXZ] += sxz
+            a[i, SZX] += szx
+            a[i, SZZ] += szz
+            a[i, LXX] += lxx
+            a[i, LXZ] += lxz
+            a[i, LZX] += lzx
+            a[i, LZZ] += lzz
+            a[i, VX] += vxx
+            a[i, VZ] += vzz
+    for i in prange(n):
+        q = acc[0, i]
+        for t in range(1, parts):
+            for c in range(SUMS):
+                q[c] += acc[t, i, c]
+        if kind[i] == FLUID:
+            a_x, a_z, d = finish(q[AX], q[AZ], q[SXX], q[SXZ], q[SZX], q[SZZ], q[LXX], q[LXZ], q[LZX], q[LZZ], prm)
+            ax[i] = a_x + q[BX] + q[VX] + prm.gx
+            az[i] = a_z + q[BZ] + q[VZ] - prm.g
             drho[i] = d
         else:
-            drho[i] = sxx + szz
-        abx[i] = cxx
-        abz[i] = czz
+            drho[i] = q[SXX] + q[SZZ]
+        abx[i] = q[CX]
+        abz[i] = q[CZ]
 
 
 SCHEMES = {
@@ -295,13 +383,16 @@ _BUILT = {}
 
 
 def build_rates(scheme: str, correction: str, kernel: str, laminar: bool = False, sps: bool = False,
-                periodic: bool = False):
+                periodic: bool = False, wall_continuity: bool = False):
     """The rates kernel specialised for (scheme, correction, kernel), the viscous terms asked
-    for and a periodic domain (a kernel without them has no trace of them), compiled once."""
+    for, a periodic domain and the walls' continuity (the paper's wall rule) (a kernel
+    without them has no trace of them), compiled once."""
     key = (scheme, correction, kernel) + tuple(k for k, on in (("laminar", laminar), ("sps", sps),
-                                                                ("periodic", periodic)) if on)
+                                                                ("periodic", periodic),
+                                                                ("wall_continuity", wall_continuity)) if on)
     if key not in _BUILT:
         _BUILT[key] = specialise(rates_template, "_".join(key), kernel=KERNELS[kernel],
                                  finish=CORRECTIONS[correction], laminar=laminar, sps=sps,
+                                 wall_continuity=wall_continuity, corrected=correction == "cspm",
                                  separation=separation_part(periodic), **SCHEMES[scheme])
     return _BUILT[key]

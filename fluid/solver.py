@@ -54,7 +54,8 @@ class FluidSolver:
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
                                     extrapolated=float(self._extrapolate is not None), nu=c.viscosity,
                                     period=self.period, gx=c.body_force)
-        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps, periodic)
+        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps, periodic,
+                                        wall_continuity=self._extrapolate is None)
         self._body_forces = build_body_forces(c.scheme, c.kernel, laminar, periodic) if self.moving else None
         n = self.particles.n
         self._sps = viscosity.build_sps(c.kernel, periodic) if sps else None
@@ -65,6 +66,7 @@ class FluidSolver:
         self.shifting = Shifting(c.shifting, c.kernel, n, periodic) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
+        self._acc = None                      # the rates kernel's scratch (rates.scratch)
         self.saved = [np.empty(n) for _ in range(2)]
         self.codes = np.zeros(n, np.int8)
         self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
@@ -194,8 +196,9 @@ class FluidSolver:
         P, s = self.particles, self.search
         if self._sps is not None:
             self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, self.period, *self.tau)
+        self._acc = rates.scratch(P.n, self._acc)
         self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.tau,
-                    *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz)
+                    *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc)
 
     def step(self, limit: float = math.inf) -> float:
         """Advance one time step (integrate.py), at most ``limit`` long; returns dt. Raises

@@ -115,7 +115,7 @@ CASES = [("riemann", 0.2, "cspm", "cubic", "mean", 0.0, False), ("riemann", 0.0,
 @pytest.mark.parametrize("scheme,beta_min,correction,kernel,wall_rule,nu,sps", CASES)
 def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wall_rule, nu, sps):
     """Wall pressure (and, for the extrapolated rule, the walls' density, normals and no-slip
-    velocity), the SPS
+    velocity, and no continuity rate for the walls), the SPS
     stress and the rates of every particle (with the laminar and SPS terms where asked) as
     their O(N²) twins give them, to round-off."""
     extrapolated = wall_rule == "extrapolated"
@@ -164,10 +164,13 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         for fast, slow in zip(tau, tau_ref):
             np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-12 * np.abs(tau_ref).max())
     drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
-    rates.build_rates(scheme, correction, kernel, nu > 0, sps)(x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn,
-                                                               prm, tau, ug, wg, drho, ax, az, abx, abz)
+    rates.build_rates(scheme, correction, kernel, nu > 0, sps, wall_continuity=not extrapolated)(
+        x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, tau, ug, wg, drho, ax, az, abx, abz,
+        rates.scratch(x.size))
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
                           correction == "cspm", kern, normals, nu, tau_ref, (ug, wg))
+    if extrapolated:                   # a wall's density comes from its pressure: no continuity for it
+        ref[0][kind != 0] = 0.0
     assert np.abs(ref[3]).max() > 0                           # the layout has fluid-body pairs
     for fast, slow in zip((drho, ax, az, abx, abz), ref):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
