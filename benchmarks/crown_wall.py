@@ -11,12 +11,18 @@ measured peaks at p8-p10 (2.05 / 0.8 / 0.4 kPa). Between runs that differ in one
 only, a measure converges where it changes by under 15 % between the two finest spacings and
 between the two stiffest c0. Writes docs/validation/crown_wall.md.
 
+Each run's measures (median, 25 % and 75 % over the waves, and the number of waves) are kept in
+benchmarks/results/crown_wall.json under the output's file name, so that the ladder can grow
+one run at a time (a run of an hour or more each) and the report always shows every member;
+the text from the report's "## Reading" heading on is hand-written and kept.
+
     sphdem run cases/breakwater.toml -o bw02.h5 --set fluid.dx=0.02           # each member
     sphdem run cases/breakwater.toml -o bw02s.h5 --set fluid.dx=0.02 --set 'fluid.turbulence="sps"'
-    python benchmarks/crown_wall.py bw02.h5 bw02s.h5 ...
+    python benchmarks/crown_wall.py bw02.h5 bw02s.h5 ...       # adds (or replaces) these members
 """
 import argparse
 import datetime
+import json
 import sys
 import tomllib
 from pathlib import Path
@@ -34,35 +40,46 @@ FILTER = 0.010                      # s: running mean before the peaks are taken
 POINTS = ("p8", "p9", "p10", "crown")
 MEASURED = {"p8": 2050.0, "p9": 800.0, "p10": 400.0}      # Pa, the paper's experiment
 CONVERGED = 0.15
+MEMBERS = ROOT / "benchmarks" / "results" / "crown_wall.json"
+READING = "## Reading"
 
 
 def member(path):
-    """The run's settings and, per instrument, the per-wave peaks and impulses."""
+    """The run's settings and, per instrument, the statistics of its per-wave peaks and impulses."""
     with h5py.File(path) as f:
         scene = tomllib.loads(f.attrs["scene"])
         fl, wm = scene["fluid"], scene["wavemaker"]
         row = {"file": Path(path).name, "dx": fl["dx"], "c0_factor": fl.get("c0_factor", 10.0),
                "turbulence": fl.get("turbulence", "none"), "t_end": float(f["run/t"][-1]),
-               "status": f.attrs["status"]}
+               "status": f.attrs["status"], "made": str(datetime.date.today())}
         for name in POINTS:
             if name not in f["probes"]:                   # a run from before the probe existed
-                row[name] = (np.empty(0), np.empty(0))
+                row[name] = {"peak": stat([]), "impulse": stat([])}
                 continue
             g = f[f"probes/{name}"]
             t, p = g["t"][:], g["value"][:]
             p = running_mean(p, max(1, round(FILTER / float(np.median(np.diff(t))))))
-            row[name] = (per_wave_peaks(t, p, wm["T"], SETTLED), per_wave_impulses(t, p, wm["T"], SETTLED))
+            row[name] = {"peak": stat(per_wave_peaks(t, p, wm["T"], SETTLED)),
+                         "impulse": stat(per_wave_impulses(t, p, wm["T"], SETTLED))}
     return row
 
 
 def stat(values):
-    """(median, 25 %, 75 %) of the per-wave values."""
-    return tuple(float(np.quantile(values, q)) for q in (0.5, 0.25, 0.75)) if len(values) else (np.nan,) * 3
+    """{median, q25, q75, waves} of the per-wave values (None where there are none)."""
+    if not len(values):
+        return {"median": None, "q25": None, "q75": None, "waves": 0}
+    return {"median": float(np.median(values)), "q25": float(np.quantile(values, 0.25)),
+            "q75": float(np.quantile(values, 0.75)), "waves": len(values)}
+
+
+def median(row, name, measure):
+    value = row[name][measure]["median"]
+    return np.nan if value is None else value
 
 
 def changes(rows, key, which):
     """For the pairs of runs that differ only in ``key`` (dx or c0_factor), the relative change
-    of the median of measure ``which`` (0 peak, 1 impulse) between the two finest (dx) or
+    of the median of measure ``which`` ("peak" or "impulse") between the two finest (dx) or
     stiffest (c0) of each group: {(group, instrument): change}."""
     other = [k for k in ("dx", "c0_factor", "turbulence") if k != key]
     groups = {}
@@ -74,7 +91,7 @@ def changes(rows, key, which):
         if len(members) >= 2:
             a, b = members[0], members[1]             # the finest (stiffest) and the next
             for name in POINTS:
-                ma, mb = stat(a[name][which])[0], stat(b[name][which])[0]
+                ma, mb = median(a, name, which), median(b, name, which)
                 out[(tuple(zip(other, group)), name)] = (a[key], b[key], abs(ma - mb) / abs(ma) if ma else np.nan)
     return out
 
@@ -89,14 +106,16 @@ def report(rows):
              "| run | dx (m) | c0/√(gd) | turbulence | to t (s) | waves | "
              + " | ".join(f"{n} peak" for n in POINTS) + " | " + " | ".join(f"{n} impulse" for n in POINTS) + " |",
              "|" + "---|" * (6 + 2 * len(POINTS))]
+    def cell(s, scale, digits):
+        if s["median"] is None:
+            return "not measured"
+        return f"{s['median'] / scale:.{digits}f} ({s['q25'] / scale:.{digits}f}-{s['q75'] / scale:.{digits}f})"
+
     for r in rows:
-        peaks = [stat(r[n][0]) for n in POINTS]
-        imps = [stat(r[n][1]) for n in POINTS]
-        unit = lambda n, v: f"{v / 1e3:.2f}" if n != "crown" else f"{v:.0f}"          # noqa: E731
+        peaks = [cell(r[n]["peak"], *((1e3, 2) if n != "crown" else (1.0, 0))) for n in POINTS]
+        imps = [cell(r[n]["impulse"], 1.0, 1) for n in POINTS]
         lines.append(f"| {r['file']} | {r['dx']:g} | {r['c0_factor']:g} | {r['turbulence']} | {r['t_end']:.1f} | "
-                     f"{len(r['p8'][0])} | "
-                     + " | ".join(f"{unit(n, s[0])} ({unit(n, s[1])}-{unit(n, s[2])})" for n, s in zip(POINTS, peaks))
-                     + " | " + " | ".join(f"{s[0]:.1f} ({s[1]:.1f}-{s[2]:.1f})" for s in imps) + " |")
+                     f"{r['p8']['peak']['waves']} | " + " | ".join(peaks + imps) + " |")
     lines += ["", "Peaks in kPa at p8-p10 and N/m on the face; impulses in Pa s and N s/m.", "",
               "| measured peak (kPa) | " + " | ".join(f"{n}: {MEASURED[n] / 1e3:g}" for n in MEASURED) + " |",
               "|---|---|---|---|", ""]
@@ -104,14 +123,15 @@ def report(rows):
               "| run | " + " | ".join(f"{n} median peak / measured" for n in MEASURED) + " |",
               "|---|" + "---|" * len(MEASURED)]
     for r in rows:
-        lines.append(f"| {r['file']} | " + " | ".join(f"{stat(r[n][0])[0] / MEASURED[n]:.2f}" for n in MEASURED) + " |")
+        lines.append(f"| {r['file']} | " + " | ".join(f"{median(r, n, 'peak') / MEASURED[n]:.2f}" for n in MEASURED)
+                     + " |")
     lines += ["", "## Convergence", "",
               f"A measure converges where its median changes by under {100 * CONVERGED:g} % between the two finest "
               "spacings (the other settings equal) and between the two stiffest c0.", ""]
     found = False
     for key, label in (("dx", "spacing"), ("c0_factor", "c0")):
-        for which, measure in ((0, "peak"), (1, "impulse")):
-            for (group, name), (a, b, change) in changes(rows, key, which).items():
+        for measure in ("peak", "impulse"):
+            for (group, name), (a, b, change) in changes(rows, key, measure).items():
                 found = True
                 head = f"- {label} {a:g} against {b:g} ({', '.join(f'{k} {v}' for k, v in group)}): {name} {measure}"
                 if not np.isfinite(change):
@@ -127,12 +147,20 @@ def report(rows):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", nargs="+", help="outputs of cases/breakwater.toml")
+    ap.add_argument("runs", nargs="*", help="outputs of cases/breakwater.toml to add to the members")
     ap.add_argument("--out", default=str(ROOT / "docs" / "validation" / "crown_wall.md"))
     a = ap.parse_args(argv)
-    rows = sorted((member(p) for p in a.runs), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"]))
+    members = json.loads(MEMBERS.read_text()) if MEMBERS.exists() else {}
+    for path in a.runs:
+        row = member(path)
+        members[row["file"]] = row
+    MEMBERS.write_text(json.dumps(members, indent=1) + "\n")
+    rows = sorted(members.values(), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"]))
     text = report(rows)
-    Path(a.out).write_text(text)
+    out = Path(a.out)
+    if out.exists() and f"\n{READING}" in out.read_text():
+        text += "\n" + READING + out.read_text().split(f"\n{READING}", 1)[1]
+    out.write_text(text)
     print(text)
     return 0
 
