@@ -1,5 +1,5 @@
 """Rates of change of density and velocity: one pass over the neighbour rows that
-evaluates each fluid-fluid pair once (for the partner of higher index) and adds its share
+evaluates each fluid-fluid pair once (in the row of the lower index) and adds its share
 to both particles, then a finish pass per particle.
 
 Pair functions return (s, vx, vz, vxj, vzj): the pair adds s ∇_iW_ij to i's momentum sum
@@ -349,13 +349,14 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
             a[i, CX] += cxx
             a[i, CZ] += czz
             a[i, SXX] += sxx
-            a[i, SXZ] += sxz
-            a[i, SZX] += szx
             a[i, SZZ] += szz
-            a[i, LXX] += lxx
-            a[i, LXZ] += lxz
-            a[i, LZX] += lzx
-            a[i, LZZ] += lzz
+            if corrected:
+                a[i, SXZ] += sxz
+                a[i, SZX] += szx
+                a[i, LXX] += lxx
+                a[i, LXZ] += lxz
+                a[i, LZX] += lzx
+                a[i, LZZ] += lzz
             a[i, VX] += vxx
             a[i, VZ] += vzz
     for i in prange(n):
