@@ -158,8 +158,9 @@ def main(argv=None):
     rows = sorted(members.values(), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"]))
     text = report(rows)
     out = Path(a.out)
-    if out.exists() and f"\n{READING}" in out.read_text():
-        text += "\n" + READING + out.read_text().split(f"\n{READING}", 1)[1]
+    before = out.read_text() if out.exists() else ""
+    if f"\n{READING}" in before:
+        text += "\n" + READING + before.split(f"\n{READING}", 1)[1]
     out.write_text(text)
     print(text)
     return 0
