@@ -1,6 +1,6 @@
 """Slow, obviously-right numpy twins of the fluid kernels (O(N²), no neighbour search),
 written from the formulas in the docstrings of fluid/rates.py, fluid/boundary.py,
-fluid/kernels.py and the shifting density change of fluid/shifting.py. Tests compare the
+fluid/kernels.py and the particle shifting of fluid/shifting.py. Tests compare the
 fast kernels against them."""
 import numpy as np
 
@@ -184,6 +184,35 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
             drho[i] = np.trace(S)
     return drho, ax, az, abx, abz
 
+
+
+def shift(x, z, rho, m, kind, h, dx, coef, kern):
+    """Particle shifting's shift (sx, sz) of each fluid particle (0 for the others), over all
+    particles j within 2h: δr_i = −coef Σ_j V_j [1 + R (W_ij/W(dx))^n] ∇_iW_ij with
+    Γ_i = Σ_j V_j W_ij (self included); none below Γ = 0.6; below Γ = 0.99 only the part
+    normal to −∇Γ, ∇Γ = Σ_j V_j ∇_iW_ij; at most 0.1 dx long."""
+    sx, sz = np.zeros(x.size), np.zeros(x.size)
+    w_dx = kern(np.array(dx), h)[0]
+    for i in np.flatnonzero(kind == 0):
+        rx, rz = x[i] - x, z[i] - z
+        r = np.hypot(rx, rz)
+        near = (r < 2 * h) & (r > 0)
+        w, dwdr = kern(r[near], h)
+        grad = dwdr / r[near] * np.array([rx[near], rz[near]])          # ∇_i W_ij
+        v = m[near] / rho[near]
+        gamma = m[i] / rho[i] * kern(np.array(0.0), h)[0] + (v * w).sum()
+        if gamma < 0.6:
+            continue
+        d = -coef * (v * (1 + 0.2 * (w / w_dx) ** 4) * grad).sum(axis=1)
+        if gamma < 0.99:
+            e = -(v * grad).sum(axis=1)
+            e /= np.hypot(*e)
+            d -= (d @ e) * e
+        size = np.hypot(*d)
+        if size > 0.1 * dx:
+            d *= 0.1 * dx / size
+        sx[i], sz[i] = d
+    return sx, sz
 
 
 def shift_density(x, z, rho, m, kind, h, sx, sz, kern):

@@ -192,3 +192,24 @@ def test_shift_density_change_matches_reference(kernel):
                                   {"cubic": reference.cubic, "wendland": reference.wendland}[kernel])
     assert np.abs(ref[kind != 0]).max() == 0 and np.abs(ref).max() > 0
     np.testing.assert_allclose(drho, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("kernel", ["cubic", "wendland"])
+def test_shift_matches_reference(kernel):
+    """Particle shifting's shift (fluid/shifting.py) as its O(N²) twin gives it, to round-off,
+    on a random patch with splashes (no shift), near-surface particles (the shift along the
+    surface only), interior ones, and shifts both under and at the 0.1 dx cap."""
+    x, z, u, w, rho, m, kind, dx = _layout(5, rows=2)
+    h = 2.0 * dx
+    s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)
+    s.update(x, z, kind)
+    coef = 4e-5
+    sx, sz = np.zeros(x.size), np.zeros(x.size)
+    build_shift(kernel)[0](x, z, rho, m, kind, s.nbr, s.nn, h, dx, coef, 0.0, sx, sz)
+    kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
+    ref = reference.shift(x, z, rho, m, kind, h, dx, coef, kern)
+    size = np.hypot(*ref)[kind == 0]
+    assert (size == 0).sum() >= 1 and (np.abs(size - 0.1 * dx) < 1e-12 * dx).sum() >= 5
+    assert ((size > 0) & (size < 0.099 * dx)).sum() >= 5
+    for fast, slow in zip((sx, sz), ref):
+        np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * dx)
