@@ -24,7 +24,7 @@ et al.).
 import math
 
 import numpy as np
-from numba import prange
+from numba import njit, prange
 
 from .kernels import KERNELS, SUPPORT
 from .neighbours import separation as separation_part
@@ -36,13 +36,24 @@ SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
 
 
+@njit(cache=True, parallel=True)
+def volumes(m, rho):
+    """V = m/ρ of every particle: a pair loop then reads V_j rather than dividing, the
+    division being most of what a pair of this light loop costs."""
+    vol = np.empty(m.size)
+    for i in prange(m.size):
+        vol[i] = m[i] / rho[i]
+    return vol
+
+
 def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
     """sx, sz: the shift of every fluid particle (0 for the others); ``period``: of a domain
     periodic in x (0: none). Parts: ``kernel``, ``separation`` (rates.py)."""
-    w_dx = kernel(dx, h)[0]
+    inv_wdx = 1.0 / kernel(dx, h)[0]
     w_0 = kernel(0.0, h)[0]
     cap = CAP * dx
     r2max = (SUPPORT * h) ** 2
+    vol = volumes(m, rho)
     for i in prange(x.size):
         ox = 0.0
         oz = 0.0
@@ -51,7 +62,7 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
             gz = 0.0
             nx = 0.0
             nz = 0.0
-            gamma = w_0 * m[i] / rho[i]
+            gamma = w_0 * vol[i]
             for s in range(nn[i]):
                 j = nbr[i, s]
                 rx = separation(x[i] - x[j], period)
@@ -60,9 +71,9 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
                 if r2 >= r2max:                         # in the row's skin, beyond the support
                     continue
                 wij, f = kernel(math.sqrt(r2), h)
-                v = m[j] / rho[j]
+                v = vol[j]
                 gamma += v * wij
-                q = wij / w_dx
+                q = wij * inv_wdx
                 t = v * f * (1.0 + R_TENSILE * q ** N_TENSILE)
                 gx += t * rx
                 gz += t * rz
@@ -92,6 +103,7 @@ def shift_density_template(x, z, rho, m, kind, nbr, nn, h, period, sx, sz, drho)
     shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
     (boundary particles do not shift). Parts: ``kernel``, ``separation``."""
     r2max = (SUPPORT * h) ** 2
+    vol = volumes(m, rho)
     for i in prange(x.size):
         d = 0.0
         if kind[i] == FLUID:
@@ -103,7 +115,7 @@ def shift_density_template(x, z, rho, m, kind, nbr, nn, h, period, sx, sz, drho)
                 if r2 >= r2max:
                     continue
                 f = kernel(math.sqrt(r2), h)[1]
-                d += m[j] / rho[j] * f * ((sx[i] - sx[j]) * rx + (sz[i] - sz[j]) * rz)
+                d += vol[j] * f * ((sx[i] - sx[j]) * rx + (sz[i] - sz[j]) * rz)
             d *= rho[i]
         drho[i] = d
 
