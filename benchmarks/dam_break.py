@@ -27,8 +27,11 @@ VARIANTS = [("riemann", "cspm", 0.01), ("riemann", "none", 0.01), ("classic", "n
             ("riemann", "cspm", 0.005), ("classic", "none", 0.005)]
 
 
-def run(scheme, correction, dx):
-    scene = load_scene(CASE, [f'fluid.scheme="{scheme}"', f'fluid.correction="{correction}"', f"fluid.dx={dx}"])
+def run(scheme, correction, dx, sets=()):
+    """The front Z(T) of the case with this scheme, correction, spacing and further scene
+    ``sets``; returns (T, Z, wall s, steps, fluid particles, the diagnosis if it went unstable)."""
+    scene = load_scene(CASE, [f'fluid.scheme="{scheme}"', f'fluid.correction="{correction}"', f"fluid.dx={dx}",
+                              *sets])
     sim = Simulation(scene, str(CASE))
     a, g = scene["fluid"]["block"][0]["x1"], scene["run"]["gravity"]
     front = next(p for p in sim.probes if p.kind == "front")
