@@ -7,9 +7,10 @@ period from t = 10 s, when the wave train at the slope is steady):
 - the impulse, ∫ p dt over the wave's period (Pa s; N s/m),
 
 their medians and spreads (25-75 % of the waves) over the waves, against the paper's
-measured peaks at p8-p10 (2.05 / 0.8 / 0.4 kPa). Between runs that differ in one of dx or c0
-only, a measure converges where it changes by under 15 % between the two finest spacings and
-between the two stiffest c0. Writes docs/validation/crown_wall.md.
+measured peaks at p8-p10 (2.05 / 0.8 / 0.4 kPa). Between runs that differ in one of dx, c0 or
+the CFL number only, a measure converges where it changes by under 15 % between the two finest
+spacings, between the two stiffest c0 and between the two smallest CFL numbers. Writes
+docs/validation/crown_wall.md.
 
 Each run's measures (median, 25 % and 75 % over the waves, and the number of waves) are kept in
 benchmarks/results/crown_wall.json under the output's file name, so that the ladder can grow
@@ -40,6 +41,7 @@ FILTER = 0.010                      # s: running mean before the peaks are taken
 POINTS = ("p8", "p9", "p10", "crown")
 MEASURED = {"p8": 2050.0, "p9": 800.0, "p10": 400.0}      # Pa, the paper's experiment
 CONVERGED = 0.15
+LADDERS = ("dx", "c0_factor", "cfl", "turbulence")     # what tells members apart
 MEMBERS = ROOT / "benchmarks" / "results" / "crown_wall.json"
 READING = "## Reading"
 
@@ -50,7 +52,8 @@ def member(path):
         scene = tomllib.loads(f.attrs["scene"])
         fl, wm = scene["fluid"], scene["wavemaker"]
         row = {"file": Path(path).name, "dx": fl["dx"], "c0_factor": fl.get("c0_factor", 10.0),
-               "turbulence": fl.get("turbulence", "none"), "t_end": float(f["run/t"][-1]),
+               "cfl": scene["run"].get("cfl", 0.2), "turbulence": fl.get("turbulence", "none"),
+               "t_end": float(f["run/t"][-1]),
                "status": f.attrs["status"], "made": str(datetime.date.today())}
         for name in POINTS:
             if name not in f["probes"]:                   # a run from before the probe existed
@@ -78,10 +81,10 @@ def median(row, name, measure):
 
 
 def changes(rows, key, which):
-    """For the pairs of runs that differ only in ``key`` (dx or c0_factor), the relative change
-    of the median of measure ``which`` ("peak" or "impulse") between the two finest (dx) or
-    stiffest (c0) of each group: {(group, instrument): change}."""
-    other = [k for k in ("dx", "c0_factor", "turbulence") if k != key]
+    """For the pairs of runs that differ only in ``key`` (dx, c0_factor or cfl), the relative
+    change of the median of measure ``which`` ("peak" or "impulse") between the two finest (dx,
+    cfl) or stiffest (c0) of each group: {(group, instrument): change}."""
+    other = [k for k in LADDERS if k != key]
     groups = {}
     for r in rows:
         groups.setdefault(tuple(r[k] for k in other), []).append(r)
@@ -103,9 +106,9 @@ def report(rows):
              f"force probe `crown`, N/m): the peak after a {1e3 * FILTER:g} ms running mean and the impulse ∫ p dt over "
              "the period; median and, in brackets, the 25-75 % spread over the waves. Measured: the paper's "
              "experiment (docs/references.md §2).", "",
-             "| run | dx (m) | c0/√(gd) | turbulence | to t (s) | waves | "
+             "| run | dx (m) | c0/√(gd) | CFL | turbulence | to t (s) | waves | "
              + " | ".join(f"{n} peak" for n in POINTS) + " | " + " | ".join(f"{n} impulse" for n in POINTS) + " |",
-             "|" + "---|" * (6 + 2 * len(POINTS))]
+             "|" + "---|" * (7 + 2 * len(POINTS))]
     def cell(s, scale, digits):
         if s["median"] is None:
             return "not measured"
@@ -114,7 +117,8 @@ def report(rows):
     for r in rows:
         peaks = [cell(r[n]["peak"], *((1e3, 2) if n != "crown" else (1.0, 0))) for n in POINTS]
         imps = [cell(r[n]["impulse"], 1.0, 1) for n in POINTS]
-        lines.append(f"| {r['file']} | {r['dx']:g} | {r['c0_factor']:g} | {r['turbulence']} | {r['t_end']:.1f} | "
+        lines.append(f"| {r['file']} | {r['dx']:g} | {r['c0_factor']:g} | {r['cfl']:g} | {r['turbulence']} | "
+                     f"{r['t_end']:.1f} | "
                      f"{r['p8']['peak']['waves']} | " + " | ".join(peaks + imps) + " |")
     lines += ["", "Peaks in kPa at p8-p10 and N/m on the face; impulses in Pa s and N s/m.", "",
               "| measured peak (kPa) | " + " | ".join(f"{n}: {MEASURED[n] / 1e3:g}" for n in MEASURED) + " |",
@@ -127,9 +131,10 @@ def report(rows):
                      + " |")
     lines += ["", "## Convergence", "",
               f"A measure converges where its median changes by under {100 * CONVERGED:g} % between the two finest "
-              "spacings (the other settings equal) and between the two stiffest c0.", ""]
+              "spacings (the other settings equal), between the two stiffest c0 and between the two smallest "
+              "CFL numbers.", ""]
     found = False
-    for key, label in (("dx", "spacing"), ("c0_factor", "c0")):
+    for key, label in (("dx", "spacing"), ("c0_factor", "c0"), ("cfl", "CFL")):
         for measure in ("peak", "impulse"):
             for (group, name), (a, b, change) in changes(rows, key, measure).items():
                 found = True
@@ -140,7 +145,7 @@ def report(rows):
                 verdict = "converges" if change < CONVERGED else "does not converge"
                 lines.append(f"{head} changes by {100 * change:.1f} %: {verdict}.")
     if not found:
-        lines.append("- No two runs differ in dx or c0 alone yet: the ladder (dx = 0.02, 0.014, 0.01 m; "
+        lines.append("- No two runs differ in dx, c0 or CFL alone yet: the ladder (dx = 0.02, 0.014, 0.01 m; "
                      "c0_factor 10, 15, 20; turbulence none and sps) is still to be run.")
     return "\n".join(lines) + "\n"
 
@@ -151,11 +156,13 @@ def main(argv=None):
     ap.add_argument("--out", default=str(ROOT / "docs" / "validation" / "crown_wall.md"))
     a = ap.parse_args(argv)
     members = json.loads(MEMBERS.read_text()) if MEMBERS.exists() else {}
+    for row in members.values():          # kept before the CFL was recorded: run with its default
+        row.setdefault("cfl", 0.2)
     for path in a.runs:
         row = member(path)
         members[row["file"]] = row
     MEMBERS.write_text(json.dumps(members, indent=1) + "\n")
-    rows = sorted(members.values(), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"]))
+    rows = sorted(members.values(), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"], r["cfl"]))
     text = report(rows)
     out = Path(a.out)
     before = out.read_text() if out.exists() else ""

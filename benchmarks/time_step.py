@@ -123,7 +123,7 @@ def report(results):
         lines += [f"## {case}", "", "| CFL | steps | wall s | " + " | ".join(keys) + " |",
                   "|---|---|---|" + "---|" * len(keys)]
         for cfl, r in rows.items():
-            cells = ([f"unstable at {r['failed']}".replace("#", "no. ")] + [""] * (len(keys) - 1)
+            cells = ([f"unstable, {r['failed'].split(' particle(s)')[0]}"] + [""] * (len(keys) - 1)
                      if "failed" in r else [f"{r[k]:.4g}" for k in keys])
             lines.append(f"| {cfl} | {r['steps']} | {r['wall_s']:.1f} | " + " | ".join(cells) + " |")
         lines.append("")
