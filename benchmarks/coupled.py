@@ -1,9 +1,13 @@
 """Where the time of a coupled step goes: cases/breakwater.toml (the paper's flume, fluid and
 11 DEM blocks) at dx = 0.02 and 0.01 m, run through the same loop as `sphdem run` (probes,
 body series and output included), timed per part, coupled and with every block fixed (the
-fluid alone: a fixed block is a wall to the water and no DEM is built). With ``--before DIR``
+fluid alone: a fixed block is a wall to the water and no DEM is built), beside the still tank
+of cases/hydrostatic_tank.toml widened to 6 m (about as many particles at each dx, the same
+kernel and support: the fluid solver's cost per particle-step with no piston, probes or
+breaking to slow it). With ``--before DIR``
 the same is measured for another checkout of the code, back to back, so that a change's
-gain is measured on one machine in one sitting. Writes benchmarks/results/coupled.md.
+gain is measured on one machine in one sitting. Writes benchmarks/results/coupled.md (its text
+from the "## Reading" heading on is hand-written and kept).
 
     python benchmarks/coupled.py                    # this checkout, one numba thread
     python benchmarks/coupled.py --before ../old    # and another checkout (e.g. a git worktree)
@@ -35,7 +39,9 @@ ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater.toml"
 OUT = ROOT / "benchmarks" / "results" / "coupled.md"
 LEVELS = {0.02: (50, 400), 0.01: (20, 150)}          # dx (m): (warm steps, timed steps)
-MODES = ("coupled", "fixed blocks")
+MODES = ("coupled", "fixed blocks", "still tank")
+TANK = ROOT / "cases" / "hydrostatic_tank.toml"
+TANK_WIDTH = 6.0                                      # m: 7,500 fluid particles at dx = 0.02 m
 PARTS = ("fluid rates", "neighbour table", "shifting", "wall pressure and EOS", "moving boundaries",
          "coupler exchange", "DEM", "probes", "health checks", "output", "rest")
 
@@ -90,7 +96,10 @@ def measure_one(source, dx, mode, threads):
     for name in ("log_step", "sample", "sample_bodies", "frame", "flush"):
         timer.wrap(output.Output, name, "output")
     warm, steps = LEVELS[dx]
-    scene = load_scene(CASE, [f"fluid.dx={dx}", "run.t_end=100"])
+    case = TANK if mode == "still tank" else CASE
+    scene = load_scene(case, [f"fluid.dx={dx}", "run.t_end=100"])
+    if mode == "still tank":
+        scene["fluid"]["block"][0]["x1"] = scene["wall"][0]["x1"] = TANK_WIDTH
     if mode == "fixed blocks":
         for body in scene["body"]:
             body["fixed"] = True
@@ -108,7 +117,7 @@ def measure_one(source, dx, mode, threads):
 
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            runner.run(scene, str(Path(tmp) / "out.h5"), str(CASE), progress=False, checkpoint_every=0,
+            runner.run(scene, str(Path(tmp) / "out.h5"), str(case), progress=False, checkpoint_every=0,
                        observe=observe)
         except KeyboardInterrupt:
             pass
@@ -140,7 +149,8 @@ def report(rows, threads):
         f"{cpu_model()}, {os.cpu_count()} cores, {threads} numba thread(s), "
         f"Python {platform.python_version()}. Case cases/breakwater.toml at each dx, through the loop of "
         "`sphdem run` (probes every step, body series, output), timed after the warm-up steps. "
-        "`fixed blocks`: the same scene with every block fixed (walls to the water, no DEM). "
+        "`fixed blocks`: the same scene with every block fixed (walls to the water, no DEM); `still tank`: "
+        f"cases/hydrostatic_tank.toml {TANK_WIDTH:g} m wide at the same dx. "
         "Source: the code's commit (+changes: with uncommitted changes). Parts: the module docstring; "
         "each part's share of the wall time in %.",
         "",
@@ -154,6 +164,16 @@ def report(rows, threads):
                      f"{r['flume_s']:.3f} | {r['wall_s']:.1f} | {1e3 * r['wall_s'] / r['steps']:.1f} | "
                      f"{r['particles'] * r['steps'] / r['wall_s'] / 1e6:.3f} | "
                      f"{r['dem_dt']:.3g} | " + " | ".join(share) + " |")
+    lines += ["", "The fluid's part of a coupled step (its wall time less the DEM and the coupler exchange) per "
+              "particle-step, against the still tank's:", ""]
+    for r in rows:
+        tank = next((t for t in rows if t["mode"] == "still tank" and t["dx"] == r["dx"]
+                     and t["source"] == r["source"]), None)
+        if r["mode"] == "coupled" and tank:
+            fluid = (r["wall_s"] - r["parts"]["DEM"] - r["parts"]["coupler exchange"]) / (r["particles"] * r["steps"])
+            per_tank = tank["wall_s"] / (tank["particles"] * tank["steps"])
+            lines.append(f"- {r['source']}, dx = {r['dx']}: {1e6 * fluid:.2f} µs against {1e6 * per_tank:.2f} µs, "
+                         f"{fluid / per_tank:.2f} times.")
     return "\n".join(lines) + "\n"
 
 
@@ -177,7 +197,11 @@ def main(argv=None):
                 r = rows[-1]
                 print(f"{r['source']} dx={dx} {mode}: {1e3 * r['wall_s'] / r['steps']:.1f} ms/step, "
                       + ", ".join(f"{p} {100 * v / r['wall_s']:.0f}%" for p, v in r["parts"].items()), flush=True)
-    Path(a.out).write_text(report(rows, a.threads))
+    text, out = report(rows, a.threads), Path(a.out)
+    before = out.read_text() if out.exists() else ""
+    if "\n## Reading" in before:                     # the hand-written part is kept
+        text += "\n## Reading" + before.split("\n## Reading", 1)[1]
+    out.write_text(text)
     print(f"wrote {a.out}")
     return 0
 
