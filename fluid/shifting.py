@@ -38,8 +38,8 @@ CAP = 0.1          # largest shift, in dx
 
 @njit(cache=True, parallel=True)
 def volumes(m, rho):
-    """V = m/ρ of every particle: a pair loop then reads V_j rather than dividing, the
-    division being most of what a pair of this light loop costs."""
+    """V = m/ρ of every particle, so that a pair loop reads V_j rather than divides once
+    per pair."""
     vol = np.empty(m.size)
     for i in prange(m.size):
         vol[i] = m[i] / rho[i]
