@@ -37,23 +37,21 @@ CAP = 0.1          # largest shift, in dx
 
 
 @njit(cache=True, parallel=True)
-def volumes(m, rho):
-    """V = m/ρ of every particle, so that a pair loop reads V_j rather than divides once
-    per pair."""
-    vol = np.empty(m.size)
+def volumes(m, rho, vol):
+    """vol: V = m/ρ of every particle, so that the pair loops read V_j rather than divide
+    once per pair (the shift and its density change share it: ρ changes only after both)."""
     for i in prange(m.size):
         vol[i] = m[i] / rho[i]
-    return vol
 
 
-def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
-    """sx, sz: the shift of every fluid particle (0 for the others); ``period``: of a domain
-    periodic in x (0: none). Parts: ``kernel``, ``separation`` (rates.py)."""
+def shift_template(x, z, vol, kind, nbr, nn, h, dx, coef, period, sx, sz):
+    """sx, sz: the shift of every fluid particle (0 for the others); ``vol``: each particle's
+    volume m/ρ (``volumes``); ``period``: of a domain periodic in x (0: none). Parts:
+    ``kernel``, ``separation`` (rates.py)."""
     inv_wdx = 1.0 / kernel(dx, h)[0]
     w_0 = kernel(0.0, h)[0]
     cap = CAP * dx
     r2max = (SUPPORT * h) ** 2
-    vol = volumes(m, rho)
     for i in prange(x.size):
         ox = 0.0
         oz = 0.0
@@ -98,12 +96,12 @@ def shift_template(x, z, rho, m, kind, nbr, nn, h, dx, coef, period, sx, sz):
         sz[i] = oz
 
 
-def shift_density_template(x, z, rho, m, kind, nbr, nn, h, period, sx, sz, drho):
+def shift_density_template(x, z, rho, vol, kind, nbr, nn, h, period, sx, sz, drho):
     """drho: the density change of every fluid particle that its neighbours' and its own
     shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
-    (boundary particles do not shift). Parts: ``kernel``, ``separation``."""
+    (boundary particles do not shift); ``vol``: as in ``shift_template``. Parts: ``kernel``,
+    ``separation``."""
     r2max = (SUPPORT * h) ** 2
-    vol = volumes(m, rho)
     for i in prange(x.size):
         d = 0.0
         if kind[i] == FLUID:
@@ -141,7 +139,7 @@ class Shifting:
     def __init__(self, strength: float, kernel: str, n: int, periodic: bool = False):
         self.strength = strength
         self._shift, self._density = build_shift(kernel, periodic)
-        self.sx, self.sz, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.sx, self.sz, self.drho, self.vol = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
 
     def shifts(self, solver, vmax, dt):
         """The shift (sx, sz) of every particle of ``solver`` for a step dt whose largest
@@ -149,7 +147,8 @@ class Shifting:
         Courant number CFL = c0 dt / h and Ma = vmax / c0."""
         P, s = solver.particles, solver.search
         coef = 4.0 * self.strength * solver.h * vmax * dt
-        self._shift(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, s.period, self.sx, self.sz)
+        volumes(P.m, P.rho, self.vol)
+        self._shift(P.x, P.z, self.vol, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, s.period, self.sx, self.sz)
         return self.sx, self.sz
 
     def apply(self, solver, vmax, dt):
@@ -157,7 +156,7 @@ class Shifting:
         the volume the shift gives them."""
         sx, sz = self.shifts(solver, vmax, dt)
         P, s = solver.particles, solver.search
-        self._density(P.x, P.z, P.rho, P.m, P.kind, s.nbr, s.nn, solver.h, s.period, sx, sz, self.drho)
+        self._density(P.x, P.z, P.rho, self.vol, P.kind, s.nbr, s.nn, solver.h, s.period, sx, sz, self.drho)
         P.x += sx
         P.z += sz
         P.rho += self.drho

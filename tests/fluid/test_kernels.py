@@ -187,7 +187,7 @@ def test_shift_density_change_matches_reference(kernel):
     rng = np.random.default_rng(6)
     sx, sz = (np.where(kind == 0, rng.uniform(-0.1, 0.1, x.size) * dx, 0.0) for _ in range(2))
     drho = np.zeros(x.size)
-    build_shift(kernel)[1](x, z, rho, m, kind, s.nbr, s.nn, h, 0.0, sx, sz, drho)
+    build_shift(kernel)[1](x, z, rho, m / rho, kind, s.nbr, s.nn, h, 0.0, sx, sz, drho)
     ref = reference.shift_density(x, z, rho, m, kind, h, sx, sz,
                                   {"cubic": reference.cubic, "wendland": reference.wendland}[kernel])
     assert np.abs(ref[kind != 0]).max() == 0 and np.abs(ref).max() > 0
@@ -205,7 +205,7 @@ def test_shift_matches_reference(kernel):
     s.update(x, z, kind)
     coef = 4e-5
     sx, sz = np.zeros(x.size), np.zeros(x.size)
-    build_shift(kernel)[0](x, z, rho, m, kind, s.nbr, s.nn, h, dx, coef, 0.0, sx, sz)
+    build_shift(kernel)[0](x, z, m / rho, kind, s.nbr, s.nn, h, dx, coef, 0.0, sx, sz)
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
     ref = reference.shift(x, z, rho, m, kind, h, dx, coef, kern)
     size = np.hypot(*ref)[kind == 0]
