@@ -34,6 +34,7 @@ from collections import defaultdict
 from pathlib import Path
 
 from machine import cpu_model
+from results_file import write_keeping_reading
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater.toml"
@@ -197,11 +198,7 @@ def main(argv=None):
                 r = rows[-1]
                 print(f"{r['source']} dx={dx} {mode}: {1e3 * r['wall_s'] / r['steps']:.1f} ms/step, "
                       + ", ".join(f"{p} {100 * v / r['wall_s']:.0f}%" for p, v in r["parts"].items()), flush=True)
-    text, out = report(rows, a.threads), Path(a.out)
-    before = out.read_text() if out.exists() else ""
-    if "\n## Reading" in before:                     # the hand-written part is kept
-        text += "\n## Reading" + before.split("\n## Reading", 1)[1]
-    out.write_text(text)
+    write_keeping_reading(a.out, report(rows, a.threads))
     print(f"wrote {a.out}")
     return 0
 

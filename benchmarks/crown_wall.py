@@ -35,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from coupling.summary import per_wave_impulses, per_wave_peaks, running_mean  # noqa: E402
+from results_file import write_keeping_reading  # noqa: E402
 
 SETTLED = 10.0                      # s: from when the wave train at the slope is steady
 FILTER = 0.010                      # s: running mean before the peaks are taken
@@ -43,7 +44,6 @@ MEASURED = {"p8": 2050.0, "p9": 800.0, "p10": 400.0}      # Pa, the paper's expe
 CONVERGED = 0.15
 LADDERS = ("dx", "c0_factor", "cfl", "turbulence")     # what tells members apart
 MEMBERS = ROOT / "benchmarks" / "results" / "crown_wall.json"
-READING = "## Reading"
 
 
 def member(path):
@@ -164,11 +164,7 @@ def main(argv=None):
     MEMBERS.write_text(json.dumps(members, indent=1) + "\n")
     rows = sorted(members.values(), key=lambda r: (r["turbulence"], -r["dx"], r["c0_factor"], r["cfl"]))
     text = report(rows)
-    out = Path(a.out)
-    before = out.read_text() if out.exists() else ""
-    if f"\n{READING}" in before:
-        text += "\n" + READING + before.split(f"\n{READING}", 1)[1]
-    out.write_text(text)
+    write_keeping_reading(a.out, text)
     print(text)
     return 0
 

@@ -29,6 +29,7 @@ import numpy as np
 from dam_break import T_EXP, Z_EXP
 from dam_break import run as dam_run
 from machine import cpu_model
+from results_file import write_keeping_reading
 
 from coupling import runner
 from coupling.runner import Simulation
@@ -143,9 +144,7 @@ def main():
             if "failed" in r:
                 break
     text = report(results)
-    if OUT.exists() and "## Reading" in OUT.read_text():       # keep the hand-written part
-        text += "\n" + OUT.read_text()[OUT.read_text().index("## Reading"):]
-    OUT.write_text(text)
+    write_keeping_reading(OUT, text)
     print(text)
 
 
