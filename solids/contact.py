@@ -111,42 +111,50 @@ class ContactLaw:
         return speed * _peak_factor(zeta) * np.sqrt(m / self.kn)
 
 
-def discrete_rebound(kn, c_set, m, h, speed, gap):
+def discrete_rebound(kn, c_set, m, h, speed, gap, speculative=True):
     """Rebound e and force duration of one normal impact as pybullet integrates it.
 
     pybullet's compliant contact (erp = h k / (h k + c), cfm = 1 / (h k + c)) is a
     backward-Euler spring-dashpot on the overlap delta and approach speed v:
         overlapping:  F = k delta_n + (c + k h) v_{n+1}  = k delta_{n+1} + c v_{n+1},
-        apart by gap: F = (c + k h) (v_{n+1} - gap / h),
-    F >= 0, m (v_{n+1} - v_n) = -h F, delta_{n+1} = delta_n + h v_{n+1}. This
-    reproduces pybullet's sphere-on-wall rebound to round-off (tests/solids).
-    ``gap`` (< speed h) is the distance left at the start of the first contact step.
+        apart by gap: F = (c + k h) (v_{n+1} - gap / h)   (speculative),
+    F >= 0, m (v_{n+1} - v_n) = -h F, delta_{n+1} = delta_n + h v_{n+1}. A sphere on a
+    wall box has the speculative force (pybullet's sphere-box test reports a gap within
+    its breaking threshold); two spheres have not (its sphere-sphere test reports only an
+    overlap), so between blocks the force starts in the first step that begins
+    overlapping: ``speculative=False``. Both reproduce pybullet's rebound to round-off
+    (tests/solids). ``gap`` (< speed h) is the distance left at the start of the step in
+    which the spheres meet.
     """
     a = 1.0 + h * (h * kn + c_set) / m
     v, delta, steps = speed, -gap, 0
     while delta > -gap - speed * h:
         if delta >= 0.0:
             v_new = (v - h * kn * delta / m) / a
-        else:
+        elif speculative:
             v_new = (v - (h * kn + c_set) * delta / m) / a
+        else:
+            v_new = v
         v_new = min(v_new, v)               # the force never pulls
         steps += v_new != v
         v, delta = v_new, delta + h * v_new
     return -v / speed, steps * h
 
 
-def damping_offset(law, m, h, phases=4):
+def damping_offset(law, m, h, phases=4, speculative=True):
     """gamma such that c_set = c_n - gamma k_n h gives the law's e = exp(-beta t_c)
-    for effective mass m at step h, averaged over ``phases`` contact-start phases.
-    Backward Euler damps by about k h (gamma = 1); the rest comes from where in a
-    step the force starts and ends. Returns the largest gamma (c_set = 0) if even
-    an undamped contact rebounds below e at this step."""
+    for effective mass m at step h, averaged over ``phases`` contact-start phases
+    (``speculative``: as for ``discrete_rebound``, True against a wall, False between
+    blocks). Backward Euler damps by about k h (gamma = 1 against a wall, about 0.6
+    between blocks); the rest comes from where in a step the force starts and ends.
+    Returns the largest gamma (c_set = 0) if even an undamped contact rebounds below e
+    at this step."""
     target = law.restitution(m)
     starts = (np.arange(phases) + 0.5) / phases * h
 
     def error(gamma):
         c_set = law.cn - gamma * law.kn * h
-        return np.mean([discrete_rebound(law.kn, c_set, m, h, 1.0, s)[0] for s in starts]) - target
+        return np.mean([discrete_rebound(law.kn, c_set, m, h, 1.0, s, speculative)[0] for s in starts]) - target
 
     top = law.cn / (law.kn * h)
     if error(top) <= 0.0:

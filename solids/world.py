@@ -23,12 +23,20 @@ State = namedtuple("State", "x z theta u w omega")
 """Block state arrays, one entry per block in the order they were added."""
 
 DT_FRACTION = 1.0 / 10.0
-"""Largest DEM step as a fraction of the shortest contact time pi sqrt(m_min / k_n)."""
+"""Largest DEM step as a fraction of the shortest contact time pi sqrt(m_min / k_n)
+(docs/solids.md: the rebound, the contact's duration and a block at rest on the slope
+hold their tolerances at it)."""
 
-DAMPING_ROOM = 0.8
-"""Largest DEM step as a fraction of c_n / k_n: pybullet's backward Euler damps by about
-gamma k_n h (gamma 1.1-1.3), which the damping correction takes off c_n; this keeps it
-under c_n, so that the law's restitution is still reached (docs/solids.md)."""
+GAMMA_FRACTIONS = np.array([1.0 / 64, 1.0 / 32, 1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2, 3.0 / 4, 1.0])
+"""Substeps h / DemWorld.dt at which the damping offset gamma is fitted; between them it
+is interpolated linearly, below the first it is held (it levels off as h falls)."""
+
+DAMPING_ROOM = 0.4
+"""Largest DEM step as a fraction of c_n / k_n. pybullet's backward Euler damps by about
+gamma k_n h, which the damping correction takes off c_n: gamma 1.1-1.4 against a wall,
+0.4-1 between blocks. Each body carries one damping and a pair takes the sum, so a wall
+box's share is the wall pair's c_n - gamma_w k_n h less half the block pair's
+c_n - gamma_b k_n h; this bound keeps that share positive (docs/solids.md)."""
 
 PLANE_TOL = 1e-12
 """Out-of-plane drift (m, rad, m/s, rad/s) above which a block is put back in the plane."""
@@ -68,7 +76,7 @@ class DemWorld:
     so each body carries 2 k_n and c_n / 2; friction combines as mu_a mu_b, so each
     carries sqrt(mu). pybullet's implicit contact adds about k_n h of damping to a
     step h; gamma k_n h is taken off c_n, gamma fitted so that the lightest pair
-    rebounds with the law's e at the DEM step (``contact.damping_offset``).
+    rebounds with the law's e at each substep (``contact.damping_offset``).
     """
 
     def __init__(self, contact, gravity=G, wall_thickness=0.1):
@@ -81,7 +89,7 @@ class DemWorld:
         self._tmp = tempfile.TemporaryDirectory(prefix="sphdem-solids-")
         pb.setGravity(0.0, 0.0, -self.gravity, physicsClientId=self._client)
         pb.setPhysicsEngineParameter(deterministicOverlappingPairs=1, contactSlop=0.0, physicsClientId=self._client)
-        self._h = self._dt = self._gamma = None
+        self._h = self._dt = self._gamma = None   # substep, largest substep, damping offsets
         self._substeps = 1
         self.names, self.shapes, self._ids = [], [], []
         self.density, self.mass, self.inertia = np.zeros(0), np.zeros(0), np.zeros(0)
@@ -149,12 +157,12 @@ class DemWorld:
         pb.changeDynamics(body, -1, mass=m, localInertiaDiagonal=[TILT_INERTIA * inertia, inertia, TILT_INERTIA * inertia],
                           linearDamping=0.0, angularDamping=0.0,
                           activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=self._client)
-        self._set_contact(body)
         pb.resetBaseVelocity(body, [velocity[0], 0.0, velocity[1]], [0.0, -velocity[2], 0.0],
                              physicsClientId=self._client)
         self.names.append(name)
         self.shapes.append(shape)
         self._ids.append(body)
+        self._set_contact(body)
         self._r_min[body] = float(np.min(shape.radii))
         self._sphere_sets().append((centres, shape.radii))
         self.density = np.append(self.density, density)
@@ -162,7 +170,7 @@ class DemWorld:
         self.inertia = np.append(self.inertia, inertia)
         self._state = State(*(np.append(a, v) for a, v in zip(self._state, np.r_[pose, velocity])))
         self._contact_force = tuple(np.append(a, 0.0) for a in self._contact_force)
-        self._dt = self._gamma = None      # the step and its damping offset depend on the lightest block
+        self._dt = self._gamma = self._h = None      # the step and its damping offsets depend on the lightest block
 
     def rebuilt(self, state=None):
         """A fresh world (new client) with the same contact law, walls and blocks at
@@ -194,7 +202,7 @@ class DemWorld:
     # ---------------------------------------------------------------- stepping
     @property
     def dt(self):
-        """Largest DEM step: dt = min((1/10) pi sqrt(m_min / k_n), 0.8 c_n / k_n)
+        """Largest DEM step: dt = min((1/10) pi sqrt(m_min / k_n), 0.4 c_n / k_n)
         (see ``lightest_pair``, DT_FRACTION and DAMPING_ROOM)."""
         if self._dt is None:
             c = self.contact
@@ -207,16 +215,22 @@ class DemWorld:
         force), halved when two blocks can meet."""
         if not self._ids:
             raise ValueError("the world has no blocks yet: the DEM step depends on them")
-        rho2 = np.array([np.max(np.sum(s.centres**2, axis=1)) for s in self.shapes])
-        m_b = 1.0 / (1.0 / self.mass + rho2 / self.inertia)
+        m_b = self._block_masses()
         return np.min(m_b) / (2.0 if len(m_b) > 1 else 1.0)
 
-    @property
-    def applied_damping(self):
-        """Pair damping pybullet is given at the present substep h,
-        max(c_n - gamma k_n h, 0) (its backward-Euler contact adds ~k_n h)."""
-        offset = 0.0 if self._h is None else self._gamma * self.contact.kn * self._h
-        return max(self.contact.cn - offset, 0.0)
+    def _block_masses(self):
+        """Each block's m_b, 1 / m_b = 1 / m + rho^2 / I (see ``lightest_pair``)."""
+        rho2 = np.array([np.max(np.sum(s.centres**2, axis=1)) for s in self.shapes])
+        return 1.0 / (1.0 / self.mass + rho2 / self.inertia)
+
+    def pair_damping(self, pair):
+        """Damping pybullet is given for a ``pair`` ("wall": a block on a wall, "blocks":
+        two blocks) at the present substep h, max(c_n - gamma k_n h, 0): its backward-Euler
+        contact adds about gamma k_n h (``contact.damping_offset``)."""
+        if self._h is None:
+            return self.contact.cn
+        gamma = np.interp(self._h / self.dt, GAMMA_FRACTIONS, self._gamma[pair])
+        return max(self.contact.cn - gamma * self.contact.kn * self._h, 0.0)
 
     def set_external(self, fx, fz, torque):
         """External force (N/m) and torque about the centre of mass (N m/m) on each
@@ -233,7 +247,7 @@ class DemWorld:
         if not dt > 0.0:
             raise ValueError(f"step: dt must be positive, got {dt!r}")
         if self._gamma is None:
-            self._gamma = damping_offset(self.contact, self.lightest_pair(), self.dt)
+            self._gamma = self._damping_offsets()
             self._h = None
         n = self._substeps = max(1, int(np.ceil(dt / self.dt - 1e-9)))
         h = dt / n
@@ -333,9 +347,22 @@ class DemWorld:
             self._urdf[key] = str(path)
         return self._urdf[key]
 
+    def _damping_offsets(self):
+        """gamma at the substeps GAMMA_FRACTIONS of dt: against a wall for the lightest
+        block (pybullet's speculative sphere-box contact), between blocks for the lightest
+        pair (its sphere-sphere contact, which starts only once the spheres overlap)."""
+        largest, m_wall, m_pair = self.dt, np.min(self._block_masses()), self.lightest_pair()
+        return {"wall": np.array([damping_offset(self.contact, m_wall, q * largest) for q in GAMMA_FRACTIONS]),
+                "blocks": np.array([damping_offset(self.contact, m_pair, q * largest, speculative=False)
+                                    for q in GAMMA_FRACTIONS])}
+
     def _set_contact(self, body):
+        """A block carries half the block pair's damping, a wall box the wall pair's less
+        that half, so that each kind of pair sums to its own (``pair_damping``)."""
+        blocks = self.pair_damping("blocks") if len(self._ids) > 1 else self.pair_damping("wall")
+        own = 0.5 * blocks if body in self._ids else max(self.pair_damping("wall") - 0.5 * blocks, 0.0)
         pb.changeDynamics(body, -1, contactStiffness=2.0 * self.contact.kn,
-                          contactDamping=0.5 * self.applied_damping,
+                          contactDamping=own,
                           lateralFriction=np.sqrt(self.contact.mu), restitution=0.0,
                           rollingFriction=0.0, spinningFriction=0.0, physicsClientId=self._client)
 

@@ -76,10 +76,51 @@ def test_pybullet_contact_is_the_discrete_map_we_model():
         for _ in range(int(2 * law.damped_period(M) / h)):
             world.step(h)
         measured = world.state().w[0] / V0
-        c_set = world.applied_damping
+        c_set = world.pair_damping("wall")
     assert 0.0 < c_set < law.cn
     predicted, _ = discrete_rebound(law.kn, c_set, M, h, V0, 1e-6)
     assert measured == pytest.approx(predicted, rel=1e-9)
+
+
+def free_pair_impact(law, gap, h=None):
+    """Two equal free spheres meeting head-on at +-V0/2, ``gap`` apart; steps of h
+    (default the DEM step). Returns the relative rebound speed / V0, h and the
+    damping the pair was given."""
+    with DemWorld(law, gravity=0.0) as world:
+        world.add_block("a", BALL, RHO, (-R - gap / 2, 0.0, 0.0), (0.5 * V0, 0.0, 0.0))
+        world.add_block("b", BALL, RHO, (R + gap / 2, 0.0, 0.0), (-0.5 * V0, 0.0, 0.0))
+        h = h or world.dt
+        for _ in range(int(3 * law.damped_period(M / 2) / h)):
+            world.step(h)
+        u = world.state().u
+        return (u[1] - u[0]) / V0, h, world.pair_damping("blocks")
+
+
+def test_pybullet_pair_contact_starts_on_overlap():
+    """Between two blocks pybullet's sphere-sphere test reports no gap, so the force
+    starts in the first step that begins overlapping: the rebound equals
+    contact.discrete_rebound without the speculative step to 1e-9, and differs from
+    the wall's map (with it) by more than 5 %."""
+    law = law_for(0.5)
+    measured, h, c_set = free_pair_impact(law, 1e-6)
+    assert 0.0 < c_set < law.cn
+    without, _ = discrete_rebound(law.kn, c_set, M / 2, h, V0, 1e-6, speculative=False)
+    with_it, _ = discrete_rebound(law.kn, c_set, M / 2, h, V0, 1e-6)
+    assert measured == pytest.approx(without, rel=1e-9)
+    assert abs(with_it / measured - 1.0) > 0.05
+
+
+@pytest.mark.parametrize("e", [0.3, 0.5, 0.7, 0.9])
+def test_free_pair_rebound_at_the_dem_step(e):
+    """Two free spheres at the DEM step itself: the rebound, averaged over eight
+    phases at which the contact can start (not the four the damping is fitted at),
+    within 2 % of the law's e for m_eff = m / 2 (with the damping fitted as for a wall
+    the pair rebounded 5-22 % above e for e = 0.7-0.3). One phase alone scatters by up
+    to 20 % at e = 0.3: the step is a tenth of the contact time or less."""
+    law = law_for(e)
+    h = free_pair_impact(law, 1.0)[1]
+    rebounds = [free_pair_impact(law, (k + 0.2) / 8 * V0 * h)[0] for k in range(8)]
+    assert np.mean(rebounds) == pytest.approx(law.restitution(M / 2), rel=0.02)
 
 
 @pytest.mark.parametrize("e", [0.5, 0.7])
