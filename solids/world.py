@@ -27,9 +27,10 @@ DT_FRACTION = 1.0 / 10.0
 (docs/solids.md: the rebound, the contact's duration and a block at rest on the slope
 hold their tolerances at it)."""
 
-GAMMA_FRACTIONS = np.array([1.0 / 64, 1.0 / 32, 1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2, 3.0 / 4, 1.0])
+GAMMA_FRACTIONS = np.array([1.0 / 8, 1.0 / 4, 1.0 / 2, 3.0 / 4, 1.0])
 """Substeps h / DemWorld.dt at which the damping offset gamma is fitted; between them it
-is interpolated linearly, below the first it is held (it levels off as h falls)."""
+is interpolated linearly, below the first it is held: it levels off as h falls (by 0.2 %
+from dt/8 to dt/64 for e = 0.5)."""
 
 DAMPING_ROOM = 0.4
 """Largest DEM step as a fraction of c_n / k_n. pybullet's backward Euler damps by about
