@@ -145,7 +145,7 @@ def damping_offset(law, m, h, phases=4, speculative=True):
     """gamma such that c_set = c_n - gamma k_n h gives the law's e = exp(-beta t_c)
     for effective mass m at step h, averaged over ``phases`` contact-start phases
     (``speculative``: as for ``discrete_rebound``, True against a wall, False between
-    blocks). Backward Euler damps by about k h (gamma = 1 against a wall, about 0.6
+    blocks). Backward Euler damps by about k h (gamma 1.1-1.4 against a wall, 0.4-1
     between blocks); the rest comes from where in a step the force starts and ends.
     Returns the largest gamma (c_set = 0) if even an undamped contact rebounds below e
     at this step."""

@@ -23,9 +23,8 @@ State = namedtuple("State", "x z theta u w omega")
 """Block state arrays, one entry per block in the order they were added."""
 
 DT_FRACTION = 1.0 / 10.0
-"""Largest DEM step as a fraction of the shortest contact time pi sqrt(m_min / k_n)
-(docs/solids.md: the rebound, the contact's duration and a block at rest on the slope
-hold their tolerances at it)."""
+"""Largest DEM step as a fraction of the shortest contact time pi sqrt(m_min / k_n). At
+t_c/6 a pile of blocks that had settled started moving again (benchmarks/results/coupled.md)."""
 
 GAMMA_FRACTIONS = np.array([1.0 / 8, 1.0 / 4, 1.0 / 2, 3.0 / 4, 1.0])
 """Substeps h / DemWorld.dt at which the damping offset gamma is fitted; between them it
@@ -73,11 +72,12 @@ class DemWorld:
     one-sided, the solid lies on the right when walking along the polyline, so a
     container is traced counter-clockwise.
 
-    A pair of pybullet bodies combines stiffness in series and damping by sum,
-    so each body carries 2 k_n and c_n / 2; friction combines as mu_a mu_b, so each
-    carries sqrt(mu). pybullet's implicit contact adds about k_n h of damping to a
-    step h; gamma k_n h is taken off c_n, gamma fitted so that the lightest pair
-    rebounds with the law's e at each substep (``contact.damping_offset``).
+    A pair of pybullet bodies combines stiffness in series and damping by sum, so each
+    body carries 2 k_n, a block half the block pair's damping and a wall box the wall
+    pair's less that half; friction combines as mu_a mu_b, so each carries sqrt(mu).
+    pybullet's implicit contact adds about k_n h of damping to a step h; gamma k_n h is
+    taken off c_n, gamma fitted at each substep so that the lightest block on a wall and
+    the lightest pair of blocks rebound with the law's e (``contact.damping_offset``).
     """
 
     def __init__(self, contact, gravity=G, wall_thickness=0.1):
