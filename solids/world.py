@@ -128,8 +128,9 @@ class DemWorld:
                                       physicsClientId=self._client)
             ids.append(body)
         self._walls[name] = (pts, ids)
+        wall = self._damping_shares()[1]
         for body in ids:
-            self._set_contact(body)
+            self._set_contact(body, wall)
 
     def add_block(self, name, shape, density, pose, velocity=(0.0, 0.0, 0.0), check=True):
         """Block ``name`` of ``shape`` at pose (x, z, theta) with velocity (u, w, omega).
@@ -163,7 +164,7 @@ class DemWorld:
         self.names.append(name)
         self.shapes.append(shape)
         self._ids.append(body)
-        self._set_contact(body)
+        self._set_contact(body, self._damping_shares()[0])
         self._r_min[body] = float(np.min(shape.radii))
         self._sphere_sets().append((centres, shape.radii))
         self.density = np.append(self.density, density)
@@ -247,9 +248,8 @@ class DemWorld:
         applied once at the centres of mass, through all of them."""
         if not dt > 0.0:
             raise ValueError(f"step: dt must be positive, got {dt!r}")
-        if self._gamma is None:
+        if self._gamma is None:               # and so self._h is None: each body is set below
             self._gamma = self._damping_offsets()
-            self._h = None
         n = self._substeps = max(1, int(np.ceil(dt / self.dt - 1e-9)))
         h = dt / n
         if h != self._h:
@@ -357,13 +357,17 @@ class DemWorld:
                 "blocks": np.array([damping_offset(self.contact, m_pair, q * largest, speculative=False)
                                     for q in GAMMA_FRACTIONS])}
 
-    def _set_contact(self, body):
-        """A block carries half the block pair's damping, a wall box the wall pair's less
-        that half, so that each kind of pair sums to its own (``pair_damping``)."""
-        blocks = self.pair_damping("blocks") if len(self._ids) > 1 else self.pair_damping("wall")
-        own = 0.5 * blocks if body in self._ids else max(self.pair_damping("wall") - 0.5 * blocks, 0.0)
+    def _damping_shares(self):
+        """(a block's, a wall box's) damping at the present substep: a block carries half the
+        block pair's damping, a wall box the wall pair's less that half, so that each kind of
+        pair sums to its own (``pair_damping``)."""
+        wall = self.pair_damping("wall")
+        blocks = self.pair_damping("blocks") if len(self._ids) > 1 else wall
+        return 0.5 * blocks, max(wall - 0.5 * blocks, 0.0)
+
+    def _set_contact(self, body, damping):
         pb.changeDynamics(body, -1, contactStiffness=2.0 * self.contact.kn,
-                          contactDamping=own,
+                          contactDamping=damping,
                           lateralFriction=np.sqrt(self.contact.mu), restitution=0.0,
                           rollingFriction=0.0, spinningFriction=0.0, physicsClientId=self._client)
 
@@ -371,8 +375,12 @@ class DemWorld:
         """Use substep h: c_n - gamma k_n h as the damping pybullet is given
         (``contact.damping_offset``: its backward-Euler contact damps by ~k_n h)."""
         self._h = h
-        for body in self._ids + [b for _, ids in self._walls.values() for b in ids]:
-            self._set_contact(body)
+        block, wall = self._damping_shares()
+        for body in self._ids:
+            self._set_contact(body, block)
+        for _, ids in self._walls.values():
+            for body in ids:
+                self._set_contact(body, wall)
 
     def _read_state(self):
         """Read every block's pose and velocity; put back in the plane any block that
