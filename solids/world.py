@@ -50,6 +50,20 @@ external torques altogether: measured here.)"""
 WALL_DEPTH = 1.0
 """Half-extent along y of a wall box (m): blocks sit at y = 0."""
 
+PIECE_REACH = 4.0
+"""Longest wall box, as a multiple of the reach of the smallest block of several spheres.
+pybullet tests each sphere of a block whose box around it, in the block's frame, meets the
+wall box's: a long box at an angle to the block takes in every sphere (the breakwater's
+blocks lean up to 0.1 rad off its 0.8 m slope). A joint between two pieces is a second,
+shallower contact for a sphere within sqrt(2 r delta) of it, r its radius and delta the
+overlap (benchmarks/results/coupled.md measures both)."""
+
+BREAKING_DIAMETERS = 2.0
+"""pybullet's contact-breaking threshold in diameters of the smallest sphere: a contact is
+kept (against a wall box, solved speculatively) from that distance, far more than a
+substep's approach (0.2 mm at 3 m/s for the breakwater's). pybullet's default, 0.02 m, is
+ten diameters of the breakwater's spheres and keeps three times the contact points."""
+
 _URDF = """<robot name="block"><link name="body">
 <inertial><origin xyz="0 0 0"/><mass value="1"/>
 <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>
@@ -96,6 +110,7 @@ class DemWorld:
         self.density, self.mass, self.inertia = np.zeros(0), np.zeros(0), np.zeros(0)
         self._spheres = []          # world sphere centres and radii of each block, for the start checks
         self._walls = {}            # name -> (points, [body ids])
+        self._piece = np.inf        # longest wall box (PIECE_REACH)
         self._urdf = {}             # id(shape) -> URDF path
         self._r_min = {}            # body id -> its smallest sphere radius (for max_overlap)
         self._state = State(*(np.zeros(0) for _ in State._fields))
@@ -116,21 +131,7 @@ class DemWorld:
             raise ValueError(f"wall {name!r}: two consecutive points coincide")
         if check:
             self._check_wall_clear(name, pts)
-        ids = []
-        for a, b in zip(pts[:-1], pts[1:]):
-            length = np.linalg.norm(b - a)
-            t = (b - a) / length
-            centre = 0.5 * (a + b) + 0.5 * self.wall_thickness * np.array([t[1], -t[0]])
-            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.5 * length, WALL_DEPTH, 0.5 * self.wall_thickness],
-                                            physicsClientId=self._client)
-            body = pb.createMultiBody(0.0, shape, basePosition=[centre[0], 0.0, centre[1]],
-                                      baseOrientation=_quaternion(np.arctan2(t[1], t[0])),
-                                      physicsClientId=self._client)
-            ids.append(body)
-        self._walls[name] = (pts, ids)
-        wall = self._damping_shares()[1]
-        for body in ids:
-            self._set_contact(body, wall)
+        self._walls[name] = (pts, self._wall_boxes(pts))
 
     def add_block(self, name, shape, density, pose, velocity=(0.0, 0.0, 0.0), check=True):
         """Block ``name`` of ``shape`` at pose (x, z, theta) with velocity (u, w, omega).
@@ -166,6 +167,12 @@ class DemWorld:
         self._ids.append(body)
         self._set_contact(body, self._damping_shares()[0])
         self._r_min[body] = float(np.min(shape.radii))
+        if len(shape.radii) > 1 and PIECE_REACH * shape.reach < self._piece:
+            self._piece = PIECE_REACH * shape.reach
+            for wall, (pts, ids) in self._walls.items():
+                for old in ids:
+                    pb.removeBody(old, physicsClientId=self._client)
+                self._walls[wall] = (pts, self._wall_boxes(pts))
         self._sphere_sets().append((centres, shape.radii))
         self.density = np.append(self.density, density)
         self.mass = np.append(self.mass, m)
@@ -256,7 +263,8 @@ class DemWorld:
             self._set_substep(h)
         ext, self._external = self._external, None
         cid, s = self._client, self._state
-        pb.setPhysicsEngineParameter(fixedTimeStep=dt, numSubSteps=n, physicsClientId=cid)
+        pb.setPhysicsEngineParameter(fixedTimeStep=dt, numSubSteps=n, physicsClientId=cid,   # the threshold is
+                                     contactBreakingThreshold=self._breaking)                # one for all clients
         if ext is not None:
             for i in np.flatnonzero(np.any(ext != 0.0, axis=0)):
                 body = self._ids[i]
@@ -347,6 +355,32 @@ class DemWorld:
             path.write_text(_URDF.format(collisions=spheres))
             self._urdf[key] = str(path)
         return self._urdf[key]
+
+    def _wall_boxes(self, pts):
+        """Static boxes behind the polyline ``pts`` (on its right, wall_thickness deep), each
+        segment cut into equal pieces no longer than the present longest (PIECE_REACH);
+        returns their body ids."""
+        ids, damping = [], self._damping_shares()[1]
+        for a, b in zip(pts[:-1], pts[1:]):
+            length = np.linalg.norm(b - a)
+            n = max(1, int(np.ceil(length / self._piece - 1e-9)))
+            t = (b - a) / length
+            behind = 0.5 * self.wall_thickness * np.array([t[1], -t[0]])
+            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.5 * length / n, WALL_DEPTH, 0.5 * self.wall_thickness],
+                                            physicsClientId=self._client)
+            for k in range(n):
+                centre = a + (k + 0.5) / n * (b - a) + behind
+                body = pb.createMultiBody(0.0, shape, basePosition=[centre[0], 0.0, centre[1]],
+                                          baseOrientation=_quaternion(np.arctan2(t[1], t[0])),
+                                          physicsClientId=self._client)
+                self._set_contact(body, damping)
+                ids.append(body)
+        return ids
+
+    @property
+    def _breaking(self):
+        """pybullet's contact-breaking threshold for this world (BREAKING_DIAMETERS)."""
+        return 2.0 * BREAKING_DIAMETERS * min(self._r_min.values())
 
     def _damping_offsets(self):
         """gamma at the substeps GAMMA_FRACTIONS of dt: against a wall for the lightest

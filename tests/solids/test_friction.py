@@ -50,7 +50,9 @@ def test_block_rests_for_5_s_when_stepped_as_the_coupler_does():
 
 
 def test_block_slides_for_mu_below_tan_slope():
-    """mu = 0.4: a from a parabola fitted over 0.05-0.5 s within 2 % of g (sin - mu cos)."""
+    """mu = 0.4: a from a parabola fitted over 0.05-0.5 s within 2 % of g (sin - mu cos).
+    The slope is ten wall boxes (world.PIECE_REACH), so the block slides over their joints:
+    measured 0.4 % under g (sin - mu cos), where one box gives it to round-off."""
     t, s = on_slope(0.4, 0.5)
     fit = t > 0.05
     a = 2.0 * np.polyfit(t[fit], s[fit], 2)[0]
