@@ -12,6 +12,7 @@ from . import __version__, checkpoint
 from .assemble import body_entries, build_fluid, build_solids, dem_wall_points, water_blocks
 from .output import Output
 from fluid.errors import Unstable
+from fluid.stepping import toward
 from .scene import SceneError, to_toml
 
 EXIT_OK, EXIT_SCENE, EXIT_UNSTABLE = 0, 2, 3
@@ -78,7 +79,7 @@ class Simulation:
         if self.fluid is not None:
             dt = self.fluid.step(until - self.t)
         else:
-            dt = min(self.solids.dt, until - self.t)
+            dt = toward(self.solids.dt, until - self.t)
             self.solids.step(dt)
         self.t += dt
         self.steps += 1

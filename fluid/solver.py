@@ -10,6 +10,7 @@ from . import boundary, eos, geometry, health, integrate, rates, viscosity
 from .body_forces import build_body_forces
 from .config import FluidConfig
 from .errors import Unstable
+from .stepping import toward
 from .kernels import SUPPORT
 from .moving import MovingBoundary, driver_of
 from .neighbours import NeighbourSearch
@@ -205,8 +206,8 @@ class FluidSolver:
         Unstable (fluid/errors.py)."""
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)
-        dt = min(integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
-                                     self.config.force_factor, self.config.viscosity), limit)
+        dt = toward(integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
+                                        self.config.force_factor, self.config.viscosity), limit)
         u0, w0 = self.saved
         integrate.open_step(P.x, P.z, P.u, P.w, P.rho, P.kind, u0, w0, self.drho, self.ax, self.az, dt)
         self.move_boundaries(self.t + 0.5 * dt)

@@ -109,13 +109,14 @@ def test_bad_blocks_exit_2_with_message_and_no_file(tmp_path, capsys, edit, expe
 
 def test_dem_only_scene_builds_no_fluid(tmp_path):
     """A DEM-only scene loads no fluid solver and no numba: of fluid/ only the exception
-    type and the walls' geometry (numpy), which the blocks' placement is checked against."""
+    type, the walls' geometry (numpy), which the blocks' placement is checked against, and
+    the rule that ends a run without a sliver of a step."""
     code = textwrap.dedent(f"""
         import sys
         from coupling.cli import main
         rc = main(['run', {str(write(tmp_path, t_end=0.01))!r}, '-o', {str(tmp_path / 'x.h5')!r}, '-q'])
         loaded = [m for m in sys.modules
-                  if m.startswith('fluid.') and m not in ('fluid.errors', 'fluid.geometry') or m == 'numba']
+                  if m.startswith('fluid.') and m not in ('fluid.errors', 'fluid.geometry', 'fluid.stepping') or m == 'numba']
         assert not loaded, loaded
         sys.exit(rc)
         """)
