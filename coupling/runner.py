@@ -218,7 +218,7 @@ def _loop(sim, scene, out_path, progress, every, saved, observe):
         eps = 1 - 1e-12
         try:
             while sim.t < t_end * eps:
-                dt = sim.step(t_end)           # the last step ends on t_end
+                dt = sim.step(min(due["frame"], t_end))     # steps end on each frame's time and on t_end
                 if observe is not None:
                     observe(sim)
                 out.log_step(sim.steps, sim.t, dt, time.perf_counter() - start)
