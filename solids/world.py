@@ -56,13 +56,13 @@ pybullet tests each sphere of a block whose box around it, in the block's frame,
 wall box's: a long box at an angle to the block takes in every sphere (the breakwater's
 blocks lean up to 0.1 rad off its 0.8 m slope). A joint between two pieces is a second,
 shallower contact for a sphere within sqrt(2 r delta) of it, r its radius and delta the
-overlap (benchmarks/results/coupled.md measures both)."""
+overlap (docs/solids.md, Cost, gives what each costs)."""
 
 BREAKING_DIAMETERS = 2.0
 """pybullet's contact-breaking threshold in diameters of the smallest sphere: a contact is
 kept (against a wall box, solved speculatively) from that distance, far more than a
 substep's approach (0.2 mm at 3 m/s for the breakwater's). pybullet's default, 0.02 m, is
-ten diameters of the breakwater's spheres and keeps three times the contact points."""
+ten diameters of the breakwater's spheres and keeps 1.7 times the contact points."""
 
 _URDF = """<robot name="block"><link name="body">
 <inertial><origin xyz="0 0 0"/><mass value="1"/>
