@@ -75,7 +75,8 @@ class Simulation:
         return self.solids.names if self.solids else []
 
     def step(self, until=math.inf):
-        """One step, shortened where needed so as not to pass the time ``until``; returns dt."""
+        """One step, never past the time ``until``: the steps to it are equal (fluid/stepping.toward),
+        so that one ends on it; returns dt."""
         if self.fluid is not None:
             dt = self.fluid.step(until - self.t)
         else:

@@ -202,7 +202,8 @@ class FluidSolver:
                     *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc)
 
     def step(self, limit: float = math.inf) -> float:
-        """Advance one time step (integrate.py), at most ``limit`` long; returns dt. Raises
+        """Advance one time step (integrate.py); ``limit`` is the time left to an end the steps
+        must land on, which the steps to it share equally (stepping.toward). Returns dt. Raises
         Unstable (fluid/errors.py)."""
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)

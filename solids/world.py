@@ -366,12 +366,12 @@ class DemWorld:
             n = max(1, int(np.ceil(length / self._piece - 1e-9)))
             t = (b - a) / length
             behind = 0.5 * self.wall_thickness * np.array([t[1], -t[0]])
+            turn = _quaternion(np.arctan2(t[1], t[0]))
             shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.5 * length / n, WALL_DEPTH, 0.5 * self.wall_thickness],
                                             physicsClientId=self._client)
             for k in range(n):
                 centre = a + (k + 0.5) / n * (b - a) + behind
-                body = pb.createMultiBody(0.0, shape, basePosition=[centre[0], 0.0, centre[1]],
-                                          baseOrientation=_quaternion(np.arctan2(t[1], t[0])),
+                body = pb.createMultiBody(0.0, shape, basePosition=[centre[0], 0.0, centre[1]], baseOrientation=turn,
                                           physicsClientId=self._client)
                 self._set_contact(body, damping)
                 ids.append(body)
