@@ -74,6 +74,11 @@ class Simulation:
             return self.coupler.names
         return self.solids.names if self.solids else []
 
+    def settle(self) -> float:
+        """Settle the water at rest before the first step (fluid/settle.py); returns the
+        simulated time it took, 0 if there was nothing to settle."""
+        return self.fluid.settle() if self.fluid is not None else 0.0
+
     def step(self, until=math.inf):
         """One step, never past the time ``until``: the steps to it are equal (fluid/stepping.toward),
         so that one ends on it; returns dt."""
@@ -203,6 +208,10 @@ def _loop(sim, scene, out_path, progress, every, saved, observe):
     with _Interrupt() as stop:
         if saved is None:
             print(f"sphdem {__version__}: {scene['run']['name']}: {sim.summary()}", file=sys.stderr)
+            settled = sim.settle()
+            if settled:
+                print(f"sphdem: the water at rest settled for {settled:.3g} s before t = 0 "
+                      "(docs/fluid.md, The water at rest)", file=sys.stderr)
             if o["frames"]:
                 out.frame(sim.frame_particles(), 0.0)
             out.sample(sim.probes, sim.sample(), 0.0)

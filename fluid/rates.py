@@ -30,6 +30,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from .flux_gate import flux_weight
 from .kernels import KERNELS, SUPPORT
 from .neighbours import separation as separation_part
 from .particles import BODY, FLUID
@@ -63,10 +64,11 @@ class PairParams(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
+def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, gate, prm):
     """Riemann solver in the pair (paper eq. 8-9, after Gao, Ren et al. 2012 and Zhang,
     Hu & Adams 2017; docs/references.md, Methods). With e = (x_j − x_i)/r, U_L = u_i·e, U_R = u_j·e:
-    P* = (p_i + p_j)/2 + ½ ρ̄ β (U_L − U_R), U* = (U_L + U_R)/2 + ½ Δp/(ρ̄ c̄),
+    P* = (p_i + p_j)/2 + ½ ρ̄ β (U_L − U_R), U* = (U_L + U_R)/2 + ½ φ Δp/(ρ̄ c̄) with the
+    flux weight φ = min(gate_i, gate_j) (fluid/flux_gate.py),
     u* = U* e + (ū − Ū e). Momentum: −2 m_j P*/(ρ_i ρ_j) ∇W; continuity:
     2 ρ_i V_j (u_i − u*)·∇W.
     Limiter β = clip(3 max(U_L − U_R, 0), β_min c̄, c̄): β_min = 0 is Zhang's
@@ -82,7 +84,7 @@ def riemann_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
     c = prm.c0
     beta = min(max(3.0 * max(dun, 0.0), prm.beta_min * c), c)
     pstar = 0.5 * (p[i] + p[j]) + 0.5 * rb * beta * dun
-    q = 0.5 * (p[i] - p[j] + rb * prm.g * (z[i] - z[j])) / (rb * c)  # U* − Ū
+    q = 0.5 * min(gate[i], gate[j]) * (p[i] - p[j] + rb * prm.g * (z[i] - z[j])) / (rb * c)  # U* − Ū
     inv_j = 1.0 / rho[j]
     vj = m[j] * inv_j
     k = 2.0 * rho[i] * vj
@@ -148,7 +150,7 @@ def laminar_coefficient(i, j, f, r2, rho, m, eta2, prm):
 
 
 @njit(cache=True, inline="always")
-def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
+def classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, gate, prm):
     """Standard WCSPH (paper eq. 6-7) with Monaghan's artificial viscosity:
     momentum −m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W, continuity ρ_i V_j u_ij·∇W."""
     s, vx, vz, vxj, vzj = symmetric_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
@@ -163,12 +165,12 @@ def classic_wall_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
 
 
 @njit(cache=True, inline="always")
-def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm):
+def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, gate, prm):
     """``classic_pair`` plus δ-SPH density diffusion (Molteni & Colagrossi 2009) between
     fluid particles, δ h c0 V_j ψ_ij·∇W with ψ_ij = 2(ρ_j − ρ_i − ρ^H_ji)(x_j − x_i)/r²; the
     hydrostatic part ρ^H_ji = ρ0 g (z_i − z_j)/c0² (linearised Tait) is taken out so that
     a column at rest stays at rest. j's share is the same with V_i: +δ h c0 V_i ψ_ij·∇_iW."""
-    s, vx, vz, vxj, vzj = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+    s, vx, vz, vxj, vzj = classic_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, gate, prm)
     rh = (prm.rho0 * prm.g * (1.0 / (prm.c0 * prm.c0))) * (z[i] - z[j])
     d = (2.0 * prm.delta * prm.h * prm.c0) * (rho[j] - rho[i] - rh) / (r * r)
     di = d * (m[j] * (1.0 / rho[j]))
@@ -207,9 +209,10 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
 
 # The sums a particle gathers, one column each in the threads' copies: A (fluid pairs'
 # momentum, corrected by CSPM), B (boundary pairs'), C (its part from BODY particles),
-# S = Σ ∇W ⊗ v (continuity), L (the CSPM matrix), V (the viscous terms, uncorrected).
-AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZX, LZZ, VX, VZ = range(16)
-SUMS = 16
+# S = Σ ∇W ⊗ v (continuity), L (the CSPM matrix, and the flux gate's det L), V (the
+# viscous terms, uncorrected), D = Σ V_j (u_j − u_i)·∇_iW_ij (∇·u, for the flux gate).
+AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZX, LZZ, VX, VZ, DIV = range(17)
+SUMS = 17
 
 
 def scratch(n, acc=None):
@@ -219,7 +222,8 @@ def scratch(n, acc=None):
     return acc if acc is not None and acc.shape == shape else np.empty(shape)
 
 
-def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, wg, drho, ax, az, abx, abz, acc):
+def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn, prm, tau, ug, wg, drho, ax, az, abx,
+                   abz, acc):
     """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
     particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
@@ -230,8 +234,11 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
     laminar viscous term, prm.nu, with (ug, wg) the velocity a boundary particle presents to
     it), ``sps`` (the SPS stress, ``tau`` = (τxx, τxz, τzz)/ρ of every particle;
     fluid/viscosity.py), ``wall_continuity`` (boundary particles gather continuity: the
-    paper's wall rule; else their rows are skipped) and ``corrected`` (CSPM: the finish reads
-    all of S and L; else only tr S). Boundary pairs keep the plain gradient
+    paper's wall rule; else their rows are skipped), ``corrected`` (CSPM: the finish reads
+    all of S and L; else only tr S) and ``gated``: the pair functions read the Riemann flux's
+    weight φ from ``gate`` (fluid/flux_gate.py), and the same pass gathers det L and ∇·u of
+    every fluid particle for the weight of the next evaluation, ``gate_next`` (1 for the
+    other particles; untouched without ``gated``). Boundary pairs keep the plain gradient
     (paper eq. 10), so that their forces are pairwise equal and opposite; the viscous terms
     are not corrected (they are not gradients). ``acc``: scratch of shape (parts, n, SUMS),
     one copy of the sums for each of the index ranges the threads take (``scratch``)."""
@@ -264,6 +271,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
             lzz = 0.0
             vxx = 0.0
             vzz = 0.0
+            dvv = 0.0
             vi = m[i] * (1.0 / rho[i])
             for k in range(nn[i]):
                 j = nbr[i, k]
@@ -286,7 +294,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
                 gz = f * dz
                 vj = m[j] * (1.0 / rho[j])
                 if both:
-                    s, vx, vz, vxj, vzj = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
+                    s, vx, vz, vxj, vzj = pair_fluid(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, gate, prm)
                     mx = 0.0                            # the viscous momentum of the pair on i
                     mz = 0.0
                     if sps:
@@ -313,9 +321,12 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
                         a[j, VZ] += back * mz
                     a[j, SXX] += gx * vxj
                     a[j, SZZ] += gz * vzj
-                    if corrected:                       # the rest of S, and L, only CSPM reads
+                    if corrected:                       # the rest of S only CSPM reads
                         a[j, SXZ] += gx * vzj
                         a[j, SZX] += gz * vxj
+                    if gated:                           # j's ∇·u: V_i (u_j − u_i)·∇_iW_ij
+                        a[j, DIV] += vi * ((u[j] - u[i]) * gx + (w[j] - w[i]) * gz)
+                    if corrected or gated:              # L, which CSPM and the gate read
                         a[j, LXX] -= vi * gx * dx
                         a[j, LXZ] -= vi * gx * dz
                         a[j, LZX] -= vi * gz * dx
@@ -334,6 +345,8 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
                         if kind[j] == BODY:
                             cxx += c * (u[i] - ug[j])
                             czz += c * (w[i] - wg[j])
+                if gated:
+                    dvv += vj * ((u[j] - u[i]) * gx + (w[j] - w[i]) * gz)
                 sxx += gx * vx
                 sxz += gx * vz
                 szx += gz * vx
@@ -353,6 +366,9 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
             if corrected:
                 a[i, SXZ] += sxz
                 a[i, SZX] += szx
+            if gated:
+                a[i, DIV] += dvv
+            if corrected or gated:
                 a[i, LXX] += lxx
                 a[i, LXZ] += lxz
                 a[i, LZX] += lzx
@@ -369,15 +385,19 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, kind, nbr, nn, prm, tau, ug, w
             ax[i] = a_x + q[BX] + q[VX] + prm.gx
             az[i] = a_z + q[BZ] + q[VZ] - prm.g
             drho[i] = d
+            if gated:
+                gate_next[i] = flux_weight(q[LXX] * q[LZZ] - q[LXZ] * q[LZX], q[DIV], prm)
         else:
             drho[i] = q[SXX] + q[SZZ]
+            if gated:
+                gate_next[i] = 1.0
         abx[i] = q[CX]
         abz[i] = q[CZ]
 
 
 SCHEMES = {
-    "riemann": {"pair_fluid": riemann_pair, "pair_wall": wall_pair},
-    "classic": {"pair_fluid": classic_diffusive_pair, "pair_wall": classic_wall_pair},
+    "riemann": {"pair_fluid": riemann_pair, "pair_wall": wall_pair, "gated": True},
+    "classic": {"pair_fluid": classic_diffusive_pair, "pair_wall": classic_wall_pair, "gated": False},
 }
 CORRECTIONS = {"cspm": finish_cspm, "none": finish_plain}
 _BUILT = {}

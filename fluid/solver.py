@@ -1,12 +1,13 @@
 """The assembled fluid solver: particles, neighbour search, the specialised rates
 kernel and the two-stage step, with a health check after every step."""
+import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import fields
 
 import numpy as np
 
-from . import boundary, eos, geometry, health, integrate, rates, viscosity
+from . import boundary, eos, geometry, health, integrate, rates, settle, viscosity
 from .body_forces import build_body_forces
 from .config import FluidConfig
 from .errors import Unstable
@@ -66,13 +67,40 @@ class FluidSolver:
         self.ghost = (np.zeros(n), np.zeros(n)) if self._extrapolate is not None and laminar else None
         self.shifting = Shifting(c.shifting, c.kernel, n, periodic) if c.shifting > 0.0 else None
         self.drho, self.ax, self.az = np.zeros(n), np.zeros(n), np.zeros(n)
+        # the Riemann density flux's weight φ, and the next evaluation's (fluid/flux_gate.py)
+        self.phi, self._phi_next = np.ones(n), np.ones(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self._acc = None                      # the rates kernel's scratch (rates.scratch)
         self.saved = [np.empty(n) for _ in range(2)]
         self.codes = np.zeros(n, np.int8)
         self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
         self._groups = self._group_movers()
+        self._held, self._settled = False, False
         self._update_neighbours()
+        self._refresh_pressure()
+        self._evaluate_rates()
+        self._evaluate_rates()                # with the weights φ of the water as laid
+
+    def settle(self) -> float:
+        """Settle water that can be at rest before the first step (fluid/settle.py), once;
+        returns the simulated time it took (0 if it did not settle)."""
+        if self._settled:
+            return 0.0
+        self._settled = True
+        return settle.settle(self)
+
+    @contextlib.contextmanager
+    def boundaries_held(self):
+        """While active, the moving boundaries neither move nor observe the water."""
+        self._held = True
+        try:
+            yield
+        finally:
+            self._held = False
+
+    def restart_clock(self):
+        """t = 0 and step 0 from the present particles (after ``settle``)."""
+        self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
         self._refresh_pressure()
         self._evaluate_rates()
 
@@ -130,6 +158,8 @@ class FluidSolver:
         """Put every moving boundary's particles where it is at time t; their acceleration
         (ax, az, for the wall pressure: boundary.py) is the change of their velocity since
         the last move over the time between."""
+        if self._held:
+            return
         P, span = self.particles, t - self._moved_at
         for driver, index in self._groups:
             u0, w0 = P.u[index], P.w[index]
@@ -140,6 +170,8 @@ class FluidSolver:
         self._moved_at = t
 
     def observe_boundaries(self, t, dt):
+        if self._held:
+            return
         for driver, _ in self._groups:
             if hasattr(driver, "observe"):
                 driver.observe(self, t, dt)
@@ -170,6 +202,7 @@ class FluidSolver:
         if reorder:
             P.permute(self.search.order)
             self.ax, self.az = self.ax[self.search.order], self.az[self.search.order]
+            self.phi = self.phi[self.search.order]
             if self.ghost is not None:
                 self.ghost = tuple(g[self.search.order] for g in self.ghost)
             self._groups = self._group_movers()
@@ -198,13 +231,17 @@ class FluidSolver:
         if self._sps is not None:
             self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, self.period, *self.tau)
         self._acc = rates.scratch(P.n, self._acc)
-        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, self.prm, self.tau,
-                    *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc)
+        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, self.phi, self._phi_next, P.kind, s.nbr, s.nn,
+                    self.prm, self.tau, *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc)
+        if self.gated:
+            self.phi, self._phi_next = self._phi_next, self.phi
 
     def step(self, limit: float = math.inf) -> float:
         """Advance one time step (integrate.py); ``limit`` is the time left to an end the steps
         must land on, which the steps to it share equally (stepping.toward). Returns dt. Raises
         Unstable (fluid/errors.py)."""
+        if not self._settled:
+            self.settle()
         P = self.particles
         vmax2, amax2 = integrate.extremes(P.u, P.w, self.ax, self.az, P.kind)
         dt = toward(integrate.time_step(self.h, self.c0, math.sqrt(vmax2), math.sqrt(amax2), self.config.cfl,
@@ -237,12 +274,13 @@ class FluidSolver:
     def state(self) -> dict:
         """What the next step starts from: every particle array in its present order, the
         rates drho, ax, az (kept: they were evaluated with ρ^{n+½}, which the particles no
-        longer hold), the positions the neighbour table was built from (x_ref, z_ref), t,
-        steps, the last dt, and under ``movers`` the state of each moving boundary that has
-        one (``state()``, a piston), keyed by its index."""
+        longer hold), the flux weights φ the next evaluation reads, the positions the
+        neighbour table was built from (x_ref, z_ref), t, steps, the last dt, and under
+        ``movers`` the state of each moving boundary that has one (``state()``, a piston),
+        keyed by its index."""
         s = {f.name: getattr(self.particles, f.name) for f in fields(self.particles)}
-        s.update(drho=self.drho, ax=self.ax, az=self.az, x_ref=self.search.x_ref, z_ref=self.search.z_ref,
-                 t=self.t, steps=self.steps, dt=self.dt,
+        s.update(drho=self.drho, ax=self.ax, az=self.az, phi=self.phi, x_ref=self.search.x_ref,
+                 z_ref=self.search.z_ref, t=self.t, steps=self.steps, dt=self.dt,
                  movers={str(i): m.state() for i, m in enumerate(self.moving) if hasattr(m, "load_state")})
         return s
 
@@ -256,9 +294,10 @@ class FluidSolver:
             raise ValueError(f"the saved state has {len(state['x'])} particles, this solver {P.n}")
         for f in fields(P):
             setattr(P, f.name, np.ascontiguousarray(state[f.name], getattr(P, f.name).dtype))
-        for name in ("drho", "ax", "az"):
+        for name in ("drho", "ax", "az", "phi"):
             getattr(self, name)[:] = state[name]
         self.t, self.steps, self.dt = float(state["t"]), int(state["steps"]), float(state["dt"])
+        self._settled = True
         self._moved_at = self.t
         for i, s in state["movers"].items():
             self.moving[int(i)].load_state(s)
@@ -279,6 +318,11 @@ class FluidSolver:
             raise Unstable(
                 f"{self._where()}, dt = {self.dt:.3g} s: {bad} of {self.n_fluid} fluid particles failed: "
                 + health.describe(self.codes, P.x, P.z, P.u, P.w, P.rho))
+
+    @property
+    def gated(self) -> bool:
+        """Whether the Riemann density flux is weighted by flux_gate.py (the riemann scheme)."""
+        return self.config.scheme == "riemann"
 
     @property
     def n_fluid(self) -> int:

@@ -62,10 +62,10 @@ def test_still_tank_does_not_pair(still_tank_20s, record_property):
     assert top["min"] > 0.4 and top["isolated"] == 0, top
 
 
-@pytest.mark.xfail(strict=True, reason="the surface layer keeps sloshing at about 1.3 % of √(gH) with beta_min = 0 "
-                   "(docs/fluid.md, Known limits)")
 def test_still_tank_stays_still(still_tank_20s):
-    """H/dx = 12.5, 20 s: the largest speed after the first second below 0.5 % of √(gH)."""
+    """H/dx = 12.5, 20 s: the largest speed after the first second below 0.5 % of √(gH): the
+    water settled before t = 0 (fluid/settle.py) and no density flux in the surface rows to
+    feed a slosh (fluid/flux_gate.py); 0.15 % measured, 1.3 % with the flux in full there."""
     speed = still_tank_20s[0]
     assert speed < 0.005, speed
 

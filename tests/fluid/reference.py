@@ -100,8 +100,9 @@ def ghost_velocity(u, w, kind, x, z, h, kern):
 
 
 def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,
-          normals=None, nu=0.0, tau=None, ghost=None):
-    """``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
+          normals=None, nu=0.0, tau=None, ghost=None, gate=None):
+    """``gate``: the flux weight φ of every particle (fluid/flux_gate.py), the Riemann pair's
+    density flux scaled by min(φ_i, φ_j) (1 if None). ``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
     extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0.
     ``nu``: the laminar term m_j 4ν (x_ij·∇_iW)/((ρ_i + ρ_j)(r² + 0.01h²)) u_ij over every
     neighbour of a fluid particle, a boundary neighbour at its velocity in ``ghost`` = (ug, wg)
@@ -127,6 +128,8 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
             pstar = 0.5 * (p[i] + p[j]) + 0.5 * rb * beta * dun
             mom = -2 * m[j] * pstar / (rho[i] * rho[j])
             jump = (p[i] - p[j] + rb * g * (z[i] - z[j])) / (2 * rb * c0)
+            if gate is not None:
+                jump = jump * np.minimum(gate[i], gate[j])
             cont = 2 * rho[i] * vol * (0.5 * uij - jump * e)
             mom = np.where(wall, -m[j] * (p[i] / rho[i] ** 2 + p[j] / rho[j] ** 2), mom)   # eq. 10
             cont = np.where(wall, rho[i] * vol * uij, cont)
@@ -184,6 +187,22 @@ def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, s
             drho[i] = np.trace(S)
     return drho, ax, az, abx, abz
 
+
+def flux_gate(x, z, u, w, rho, m, kind, h, c0, kern):
+    """The flux weight φ_i = max(clip((det L_i − 0.5)/0.3, 0, 1), min(|∇·u_i| h/(0.005 c0), 1)) of
+    every fluid particle (1 for the others), L_i = Σ_j V_j ∇_iW_ij ⊗ (x_j − x_i) and
+    ∇·u_i = Σ_j V_j (u_j − u_i)·∇_iW_ij over all its neighbours (fluid/flux_gate.py)."""
+    phi = np.ones(x.size)
+    for i in np.flatnonzero(kind == 0):
+        dx, dz = x[i] - x, z[i] - z
+        r = np.hypot(dx, dz)
+        j = np.flatnonzero((r > 0) & (r < 2 * h))
+        grad = (kern(r[j], h)[1] / r[j]) * np.array([dx[j], dz[j]])
+        vol = m[j] / rho[j]
+        L = (vol * grad) @ -np.array([dx[j], dz[j]]).T
+        div = (vol * ((u[j] - u[i]) * grad[0] + (w[j] - w[i]) * grad[1])).sum()
+        phi[i] = max(np.clip((np.linalg.det(L) - 0.5) / 0.3, 0, 1), min(abs(div) * h / (0.005 * c0), 1))
+    return phi
 
 
 def shift(x, z, rho, m, kind, h, dx, coef, kern):

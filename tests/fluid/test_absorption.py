@@ -43,7 +43,7 @@ def test_absorption_keeps_the_standing_wave_steady_and_a_plain_paddle_lets_it_gr
 def test_standing_wave_envelope_at_antinode_and_node(absorbing):
     """Over the last 6 periods: envelope (η max − η min) within 5 % of 2H at the antinode
     and under 0.25 H at the node, the aims of docs/validation/standing_wave.md (what the
-    bound second harmonic leaves at a node; 0.994 of 2H and 0.232 H measured)."""
+    bound second harmonic leaves at a node; 0.989 of 2H and 0.233 H measured)."""
     series, *_ = absorbing
     t_end = RETURN + 10 * T
     anti = analyse(*series["antinode"], t_end - 6 * T, t_end)

@@ -164,16 +164,67 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         for fast, slow in zip(tau, tau_ref):
             np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-12 * np.abs(tau_ref).max())
     drho, ax, az, abx, abz = (np.zeros(x.size) for _ in range(5))
+    gate = np.random.default_rng(4).uniform(0.0, 1.0, x.size)        # the density flux's weights
+    gate_next = np.full(x.size, -1.0)
     rates.build_rates(scheme, correction, kernel, nu > 0, sps, wall_continuity=not extrapolated)(
-        x, z, u, w, rho, p, m, nx, nz, kind, s.nbr, s.nn, prm, tau, ug, wg, drho, ax, az, abx, abz,
-        rates.scratch(x.size))
+        x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, s.nbr, s.nn, prm, tau, ug, wg, drho, ax, az, abx,
+        abz, rates.scratch(x.size))
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
-                          correction == "cspm", kern, normals, nu, tau_ref, (ug, wg))
+                          correction == "cspm", kern, normals, nu, tau_ref, (ug, wg), gate)
     if extrapolated:                   # a wall's density comes from its pressure: no continuity for it
         ref[0][kind != 0] = 0.0
     assert np.abs(ref[3]).max() > 0                           # the layout has fluid-body pairs
     for fast, slow in zip((drho, ax, az, abx, abz), ref):
         np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-9 * np.abs(slow).max())
+    if scheme == "riemann":                  # the weights it gathers for the next evaluation
+        np.testing.assert_allclose(gate_next, reference.flux_gate(x, z, u, w, rho, m, kind, h, c0, kern),
+                                   rtol=1e-9, atol=1e-12)
+    else:
+        assert np.all(gate_next == -1.0)
+
+
+def _flux_weights(x, z, u, w, rho, m, kind, h, c0, kernel):
+    """The flux weights φ the Riemann rates kernel gathers (its ``gate_next``)."""
+    s = NeighbourSearch((x.min() - h, x.max() + h, z.min() - h, z.max() + h), x.size, h, h / 2, 0.5 * h)
+    s.update(x, z, kind)
+    b = eos.tait_b(1000.0, c0)
+    p = np.zeros(x.size)
+    eos.update_fluid_pressure(rho, kind, p, 1000.0, b)
+    prm = rates.PairParams(h=h, c0=c0, rho0=1000.0, g=9.81, b=b, alpha=0.0, delta=0.0, det_lo=0.3, det_hi=0.6,
+                           beta_min=0.0, extrapolated=0.0)
+    phi, zero = np.zeros(x.size), np.zeros(x.size)
+    out = [np.zeros(x.size) for _ in range(5)]
+    rates.build_rates("riemann", "none", kernel)(x, z, u, w, rho, p, m, zero, zero, np.ones(x.size), phi, kind,
+                                                s.nbr, s.nn, prm, tuple(np.zeros(0) for _ in range(3)), u, w, *out,
+                                                rates.scratch(x.size))
+    return phi
+
+
+@pytest.mark.parametrize("kernel", ["cubic", "wendland"])
+def test_flux_gate_matches_reference(kernel):
+    """The density flux's weight φ (fluid/flux_gate.py) that the rates kernel gathers, as its
+    O(N²) twin gives it, to round-off: on a random patch whose speeds give weights between 0
+    and 1, and on water at rest on a square lattice over a floor, where a full kernel has
+    det L = 1 (φ = 1: the kernel's moment Σ V ∇W ⊗ (x_j − x_i) is the identity) and the top
+    row, whose kernel the surface halves, has φ = 0."""
+    kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
+    x, z, u, w, rho, m, kind, dx = _layout(8, rows=3)
+    h, c0 = 2.0 * dx, 40.0
+    u, w = 0.05 * u, 0.05 * w
+    phi = _flux_weights(x, z, u, w, rho, m, kind, h, c0, kernel)
+    ref = reference.flux_gate(x, z, u, w, rho, m, kind, h, c0, kern)
+    assert ((ref > 0) & (ref < 1)).any() and (ref[kind == 0] == 1).any()
+    np.testing.assert_allclose(phi, ref, rtol=1e-9, atol=1e-12)
+    gx, gz = np.meshgrid(np.arange(20) * dx, np.arange(-4, 10) * dx, indexing="ij")
+    x, z = gx.ravel(), gz.ravel()
+    kind = np.where(z < 0, 1, 0).astype(np.int8)
+    rho, zero = np.full(x.size, 1000.0), np.zeros(x.size)
+    phi = _flux_weights(x, z, zero, zero, rho, rho * dx * dx, kind, h, c0, kernel)
+    np.testing.assert_allclose(phi, reference.flux_gate(x, z, zero, zero, rho, rho * dx * dx, kind, h, c0, kern),
+                               rtol=1e-9, atol=1e-12)
+    middle = (x > 5 * dx) & (x < 14 * dx)
+    assert np.all(phi[middle & (z > 0.085)] == 0.0)
+    assert np.all(phi[middle & (z < 0.055)] == 1.0)
 
 
 @pytest.mark.parametrize("kernel", ["cubic", "wendland"])

@@ -110,8 +110,8 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
         solver._evaluate_rates()
         ax, az = solver.ax.copy(), solver.az.copy()
         drho, bx, bz, cx, cz = (np.zeros(P.n) for _ in range(5))
-        without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, P.kind, s.nbr, s.nn, solver.prm, none,
-                *solver._ghost(), drho, bx, bz, cx, cz, rates.scratch(P.n))
+        without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, solver.phi, solver.phi.copy(), P.kind, s.nbr, s.nn,
+                solver.prm, none, *solver._ghost(), drho, bx, bz, cx, cz, rates.scratch(P.n))
         f = P.kind == FLUID
         power.append(float((P.m[f] * ((ax - bx)[f] * P.u[f] + (az - bz)[f] * P.w[f])).sum()))
     work = np.trapezoid(power, times)
