@@ -159,13 +159,13 @@ def test_floating_box_stays_upright_and_its_heave_does_not_grow(tmp_path):
 
 @pytest.mark.parametrize("dx", [
     pytest.param(0.025, marks=[pytest.mark.slow, pytest.mark.xfail(
-        strict=True, reason="the box, 4 dx tall, floats 8 % high at dx = 0.025 m (docs/coupling.md, Known limits)")]),
+        strict=True, reason="the box, 4 dx tall, floats 4.4 % high at dx = 0.025 m (docs/coupling.md, Known limits)")]),
     pytest.param(0.0125, marks=pytest.mark.slow)])
 def test_floating_box_keeps_its_draft(tmp_path, dx):
     """Released at its theoretical draft (ρ_b/ρ_w) h = 0.05 m (bottom 5 cm under the surface,
     its faces on the water's lattice), the box stays there within 3 % over 1-3 s (docs/references.md
-    §5), the level taken from the water's volume. Measured: 1.9 % short at dx = 0.0125 m,
-    7.8 % at 0.025 m (the kernel's support, 4 dx, as tall as the box)."""
+    §5), the level taken from the water's volume. Measured: 1.1 % short at dx = 0.0125 m,
+    4.4 % at 0.025 m (the kernel's support, 4 dx, as tall as the box)."""
     t, z, _, level = floating_box(tmp_path, dx, z=0.30)
     draft = level - (np.mean(z[t > 1.0]) - 0.05)
     assert draft == pytest.approx(0.05, rel=0.03)
