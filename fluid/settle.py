@@ -9,7 +9,7 @@ lattice the surface layer sways at 2.5 % of √(gH). So water that can be at res
 free face but its top: every particle deeper than the kernel's support below its box's
 surface has a full kernel) is first stepped with the boundaries held still and its
 velocities relaxed, u ← u exp(−Δt/τ), for SETTLE √(dx/g) with τ = RELAX √(dx/g) (the
-surface rows' time scale; at dx = 0.04 m, 0.9 s and 0.15 s), then its velocities are
+surface rows' time scale; at dx = 0.04 m, 1.0 s and 0.15 s), then its velocities are
 zeroed and the clock starts at t = 0 (docs/validation/fluid_defaults.md). A column
 that a dam break releases has a free side and starts as laid; without gravity nothing
 settles.

@@ -48,12 +48,12 @@ def still_tank_20s():
 
 def test_still_tank_does_not_pair(still_tank_20s, record_property):
     """H/dx = 12.5 (dx = 0.04 m), 20 s: the particles neither pair nor open voids where the
-    kernel is full: the nearest-neighbour spacing's 1st percentile stays above 0.8 dx (0.92
+    kernel is full: the nearest-neighbour spacing's 1st percentile stays above 0.8 dx (0.99
     measured; the cubic spline at h = 1.3 dx paired by 10 s, docs/validation/stability.md) and they fill
     the volume their densities say, median |Σ m W/ρ − 1| under 1 % (the bound the overtopping
-    case holds; the lattice itself may shear: the median spacing ends 2 % under dx); in the
-    surface layer (top 4 dx), where the kernel is cut, the smallest spacing stays above 0.4 dx
-    (the top row settles about 0.6 dx above the next)."""
+    case holds; 0.15 % measured); in the surface layer (top 4 dx), where the kernel is cut,
+    the smallest spacing stays above 0.4 dx (0.85 dx measured: the water settles before t = 0,
+    fluid/settle.py; from the raw lattice the top row sank to about 0.6 dx above the next)."""
     speed, inner, top, consistency = still_tank_20s
     for key, value in {"speed": speed, "consistency": consistency, **inner}.items():
         record_property(key, value)
@@ -65,7 +65,7 @@ def test_still_tank_does_not_pair(still_tank_20s, record_property):
 def test_still_tank_stays_still(still_tank_20s):
     """H/dx = 12.5, 20 s: the largest speed after the first second below 0.5 % of √(gH): the
     water settled before t = 0 (fluid/settle.py) and no density flux in the surface rows to
-    feed a slosh (fluid/flux_gate.py); 0.15 % measured, 1.3 % with the flux in full there."""
+    feed a slosh (fluid/flux_gate.py); 0.16 % measured, 1.3 % with the flux in full there."""
     speed = still_tank_20s[0]
     assert speed < 0.005, speed
 
