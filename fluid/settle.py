@@ -7,7 +7,7 @@ move 0.28 dx across). With the density flux gated off in the surface rows
 (flux_gate.py), nothing but the particles' own motion settles them, and from the raw
 lattice the surface layer sways at 2.5 % of √(gH). So water that can be at rest (no
 free face but its top: every particle deeper than the kernel's support below its box's
-surface has a full kernel) is first stepped with the boundaries held still and its
+surface whose kernel is cut has a wall or a body within the support) is first stepped with the boundaries held still and its
 velocities relaxed, u ← u exp(−Δt/τ), for SETTLE √(dx/g) with τ = RELAX √(dx/g) (the
 surface rows' time scale; at dx = 0.04 m, 1.0 s and 0.15 s), then its velocities are
 zeroed and the clock starts at t = 0 (docs/validation/fluid_defaults.md). A column
@@ -23,13 +23,13 @@ from .particles import FLUID
 
 SETTLE = 16.0      # duration of the settle, in √(dx/g)
 RELAX = 2.3        # relaxation time τ of the velocities, in √(dx/g)
-FULL = 0.999       # the flux weight of a full kernel at rest (det L ≥ 0.9: flux_gate.py)
+FULL = 0.999       # the flux weight of a full kernel at rest (det L ≥ flux_gate.DET_ON)
 
 
 def can_rest(solver) -> bool:
     """Whether the solver's water, as laid, can be at rest: gravity pulls it, and it has no
     free face but its top: every fluid particle deeper than 2h below the surface of its water
-    box whose kernel is not full (flux weight φ < 1 at rest, det L < 0.9: flux_gate.py) has a
+    box whose kernel is cut (flux weight φ < 1 at rest, det L < 0.8: flux_gate.py) has a
     boundary particle within 2h (a wall or a body cuts its kernel, not a free face). Only
     the scheme whose flux is gated (solver.gated) needs it."""
     if solver.g <= 0.0 or not solver.gated:

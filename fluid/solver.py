@@ -79,7 +79,8 @@ class FluidSolver:
         self._update_neighbours()
         self._refresh_pressure()
         self._evaluate_rates()
-        self._evaluate_rates()                # with the weights φ of the water as laid
+        if self.gated:
+            self._evaluate_rates()            # with the weights φ of the water as laid
 
     def settle(self) -> float:
         """Settle water that can be at rest before the first step (fluid/settle.py), once;
@@ -322,7 +323,7 @@ class FluidSolver:
     @property
     def gated(self) -> bool:
         """Whether the Riemann density flux is weighted by flux_gate.py (the riemann scheme)."""
-        return self.config.scheme == "riemann"
+        return rates.SCHEMES[self.config.scheme]["gated"]
 
     @property
     def n_fluid(self) -> int:

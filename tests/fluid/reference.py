@@ -102,8 +102,8 @@ def ghost_velocity(u, w, kind, x, z, h, kern):
 def rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme, cspm, kern,
           normals=None, nu=0.0, tau=None, ghost=None, gate=None):
     """``gate``: the flux weight φ of every particle (fluid/flux_gate.py), the Riemann pair's
-    density flux scaled by min(φ_i, φ_j) (1 if None). ``normals`` = (nx, nz) of the boundary particles: the wall pair's Riemann term of the
-    extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0.
+    density flux scaled by min(φ_i, φ_j) (1 if None). ``normals`` = (nx, nz) of the boundary
+    particles: the wall pair's Riemann term of the extrapolated rule, −2 V_k min(6v, c0) v with v = −u_ik·n_k > 0 for (x_i − x_k)·n_k > 0.
     ``nu``: the laminar term m_j 4ν (x_ij·∇_iW)/((ρ_i + ρ_j)(r² + 0.01h²)) u_ij over every
     neighbour of a fluid particle, a boundary neighbour at its velocity in ``ghost`` = (ug, wg)
     (its own if None); ``tau``: the SPS stress (xx, xz, zz)/ρ, adding
