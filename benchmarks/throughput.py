@@ -27,13 +27,20 @@ VARIANTS = [("riemann", "cspm"), ("riemann", "none"), ("classic", "none")]
 STEPS = 60
 
 
+def as_laid(sim):
+    """``sim`` set to step its water as laid, without the settle before t = 0 (fluid/settle.py):
+    what is timed here is the step, and settling 40,000 particles takes thousands of them."""
+    sim.fluid._settled = True
+    return sim
+
+
 def measure(scheme, correction, threads):
     numba.set_num_threads(threads)
     scene = load_scene(SCENE, SETS + [f'fluid.scheme="{scheme}"', f'fluid.correction="{correction}"'])
     scene["fluid"]["block"][0]["x1"] = 2.0
     scene["wall"][0]["x1"] = 2.0
     t0 = time.perf_counter()
-    sim = Simulation(scene, str(SCENE))
+    sim = as_laid(Simulation(scene, str(SCENE)))
     sim.step()
     first = time.perf_counter() - t0
     sim.step()
@@ -66,7 +73,7 @@ def measure_skins(threads, warm=100, steps=200, batch=20):
     """ms per step of the flume with each skin, timed in alternating batches (so that a
     machine shared with other jobs slows both alike); also the table builds per step."""
     numba.set_num_threads(threads)
-    sims = {k: Simulation(load_scene(FLUME, [f"fluid.skin={k}"]), str(FLUME)) for k in SKINS}
+    sims = {k: as_laid(Simulation(load_scene(FLUME, [f"fluid.skin={k}"]), str(FLUME))) for k in SKINS}
     for sim in sims.values():
         for _ in range(warm):
             sim.step()
@@ -85,8 +92,8 @@ def measure_breakwater(threads, warm=50, steps=200, batch=20):
     defaults and with only the wall rule switched to the paper's (``fluid.wall_rule =
     "mean"``), timed in alternating batches."""
     numba.set_num_threads(threads)
-    sims = {r: Simulation(load_scene(BREAKWATER, ["fluid.dx=0.02", f'fluid.wall_rule="{r}"']), str(BREAKWATER))
-            for r in WALL_RULES}
+    sims = {r: as_laid(Simulation(load_scene(BREAKWATER, ["fluid.dx=0.02", f'fluid.wall_rule="{r}"']),
+                                  str(BREAKWATER))) for r in WALL_RULES}
     for sim in sims.values():
         for _ in range(warm):
             sim.step()
@@ -106,6 +113,7 @@ def cold_compile(scheme):
     import tempfile
 
     env = dict(os.environ, SPHDEM_CACHE_DIR=tempfile.mkdtemp())
+    env.pop("NUMBA_CACHE_DIR", None)   # set by this process's own import of fluid/, and it would win
     code = COLD.format(scene=str(SCENE), scheme=scheme)
     return float(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                                 check=True).stdout.split()[-1])
@@ -141,7 +149,8 @@ def main():
     ]
     lines += [f"| {s} | {c} | {t} | {n} ({nf}) | {r / 1e6:.2f} | {f:.1f} |" for s, c, t, n, nf, r, f in rows]
     lines += ["", "Aim, 2 threads: riemann + CSPM ≥ 1.5, classic ≥ 3 M particle-steps/s.",
-              "The first step above loads the kernels from numba's on-disk cache (`cache=True`).",
+              "The first step above loads the kernels from numba's on-disk cache (`cache=True`). Every scene here "
+              "steps its water as laid, without the settle before t = 0 (docs/fluid.md).",
               "One-time compile with an empty cache (import, assemble a tiny scene, one step): "
               + ", ".join(f"{k} {v:.1f} s" for k, v in compile_s.items()) + ".", "",
               "## Neighbour-table skin", "",
