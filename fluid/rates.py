@@ -34,6 +34,7 @@ from .flux_gate import flux_weight
 from .kernels import KERNELS, SUPPORT
 from .neighbours import separation as separation_part
 from .particles import BODY, FLUID
+from .shifting import CAP, N_TENSILE, R_TENSILE, shift_of
 from .specialise import specialise
 
 
@@ -45,7 +46,8 @@ class PairParams(NamedTuple):
     dissipation floor β_min, extrapolated (1.0 with the extrapolated wall rule: the wall
     pair carries the Riemann term against the wall's normal) and the laminar kinematic
     viscosity ν (m²/s, fluid/viscosity.py), the period L of a domain periodic in x (m; 0:
-    none) and a body acceleration gx along x (m/s², drives a periodic channel)."""
+    none), a body acceleration gx along x (m/s², drives a periodic channel) and the particle
+    spacing dx (m; particle shifting's W(dx) and cap)."""
 
     h: float
     c0: float
@@ -61,6 +63,7 @@ class PairParams(NamedTuple):
     nu: float = 0.0
     period: float = 0.0
     gx: float = 0.0
+    dx: float = 0.0
 
 
 @njit(cache=True, inline="always")
@@ -179,29 +182,29 @@ def classic_diffusive_pair(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, gate, pr
 
 
 @njit(cache=True, inline="always")
-def finish_plain(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
+def finish_plain(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzz, prm):
     """No correction: a = A, dρ/dt = tr S."""
     return axx, azz, sxx + szz
 
 
 @njit(cache=True, inline="always")
-def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
+def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzz, prm):
     """CSPM kernel-gradient correction (paper eq. 8-9 denominators): ∇W → M⁻¹∇W with
-    L_ab = Σ_j V_j ∂_aW_ij (x_j − x_i)_b, so that the gradient of a linear field is exact.
+    L_ab = Σ_j V_j ∂_aW_ij (x_j − x_i)_b, so that the gradient of a linear field is exact
+    (symmetric: ∂_aW_ij = F (x_i − x_j)_a, so L_ab = −Σ_j V_j F r_a r_b and L_zx = L_xz).
     Guard: M = s L + (1 − s) I with s = clip((det L − d_lo)/(d_hi − d_lo), 0, 1), so
     splashed and free-surface particles (det L → 0) fall back to the plain gradient."""
-    det = lxx * lzz - lxz * lzx
+    det = lxx * lzz - lxz * lxz
     s = min(max((det - prm.det_lo) / (prm.det_hi - prm.det_lo), 0.0), 1.0)
     mxx = s * lxx + (1.0 - s)
     mxz = s * lxz
-    mzx = s * lzx
     mzz = s * lzz + (1.0 - s)
-    dm = mxx * mzz - mxz * mzx
+    dm = mxx * mzz - mxz * mxz
     if dm < 1e-3:
         return axx, azz, sxx + szz
     ixx = mzz / dm
     ixz = -mxz / dm
-    izx = -mzx / dm
+    izx = ixz
     izz = mxx / dm
     return (ixx * axx + ixz * azz, izx * axx + izz * azz,
             ixx * sxx + ixz * szx + izx * sxz + izz * szz)
@@ -209,21 +212,25 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzx, lzz, prm):
 
 # The sums a particle gathers, one column each in the threads' copies: A (fluid pairs'
 # momentum, corrected by CSPM), B (boundary pairs'), C (its part from BODY particles),
-# S = Σ ∇W ⊗ v (continuity), L (the CSPM matrix, and the flux gate's det L), V (the
-# viscous terms, uncorrected), D = Σ V_j (u_j − u_i)·∇_iW_ij (∇·u, for the flux gate).
-AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZX, LZZ, VX, VZ, DIV = range(17)
-SUMS = 17
+# S = Σ ∇W ⊗ v (continuity), L (the CSPM matrix, and the flux gate's det L; symmetric, so
+# one off-diagonal), V (the viscous terms, uncorrected), D = Σ V_j (u_j − u_i)·∇_iW_ij (∇·u,
+# for the flux gate), and in the pass that gathers particle shifting's sums
+# (fluid/shifting.py) the kernel sum Γ, its gradient ∇Γ and the tensile sum T.
+AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZZ, VX, VZ, DIV = range(16)
+GAM, GNX, GNZ, TX, TZ = range(16, 21)
+SUMS, SHIFT_SUMS = 16, 21
 
 
-def scratch(n, acc=None):
-    """The rates kernel's scratch for n particles and the present number of numba threads:
-    ``acc`` itself where it already has that shape."""
-    shape = (numba.get_num_threads(), n, SUMS)
+def scratch(n, acc=None, shifting=False):
+    """The rates kernel's scratch for n particles and the present number of numba threads,
+    wide enough for the pass that gathers the shift if ``shifting``: ``acc`` itself where it
+    already has that shape."""
+    shape = (numba.get_num_threads(), n, SHIFT_SUMS if shifting else SUMS)
     return acc if acc is not None and acc.shape == shape else np.empty(shape)
 
 
 def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn, prm, tau, ug, wg, drho, ax, az, abx,
-                   abz, acc):
+                   abz, acc, sx, sz, shift_coef):
     """dρ/dt for every particle and the acceleration of every fluid particle (a boundary
     particle's entry, its own acceleration, is the solver's to set); (abx, abz)
     is the part of a fluid particle's acceleration due to BODY particles (what the
@@ -241,16 +248,22 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
     other particles; untouched without ``gated``). Boundary pairs keep the plain gradient
     (paper eq. 10), so that their forces are pairwise equal and opposite; the viscous terms
     are not corrected (they are not gradients). ``acc``: scratch of shape (parts, n, SUMS),
-    one copy of the sums for each of the index ranges the threads take (``scratch``)."""
+    one copy of the sums for each of the index ranges the threads take (``scratch``).
+    ``gather``: the pass also writes particle shifting's shift (sx, sz) of every particle
+    (fluid/shifting.py; 0 for boundary particles) for the coefficient ``shift_coef``
+    (untouched without ``gather``). sx and sz are arguments of their own, not a tuple:
+    numba's parallel loops lost the writes to arrays unpacked from a tuple (numba 0.68)."""
     h = prm.h
     r2max = (SUPPORT * h) ** 2
     eta2 = 0.01 * h * h
     txx, txz, tzz = tau
+    inv_wdx = 1.0 / kernel(prm.dx, h)[0] if gather else 0.0
+    width = SHIFT_SUMS if gather else SUMS
     n = x.size
     parts = acc.shape[0]
     for t in prange(parts):
         a = acc[t]
-        a[:, :] = 0.0
+        a[:, :width] = 0.0
         for i in range(t * n // parts, (t + 1) * n // parts):
             fluid_i = kind[i] == FLUID
             if not (fluid_i or wall_continuity):
@@ -267,11 +280,15 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
             szz = 0.0
             lxx = 0.0
             lxz = 0.0
-            lzx = 0.0
             lzz = 0.0
             vxx = 0.0
             vzz = 0.0
             dvv = 0.0
+            gam = 0.0
+            gnx = 0.0
+            gnz = 0.0
+            tnx = 0.0
+            tnz = 0.0
             vi = m[i] * (1.0 / rho[i])
             for k in range(nn[i]):
                 j = nbr[i, k]
@@ -329,7 +346,6 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
                     if corrected or gated:              # L, which CSPM and the gate read
                         a[j, LXX] -= vi * gx * dx
                         a[j, LXZ] -= vi * gx * dz
-                        a[j, LZX] -= vi * gz * dx
                         a[j, LZZ] -= vi * gz * dz
                 else:
                     s, vx, vz, vxj, vzj = pair_wall(i, j, dx, dz, r, z, u, w, rho, p, m, nx, nz, prm)
@@ -347,13 +363,25 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
                             czz += c * (w[i] - wg[j])
                 if gated:
                     dvv += vj * ((u[j] - u[i]) * gx + (w[j] - w[i]) * gz)
+                if gather and fluid_i:                  # particle shifting's sums
+                    tq = 1.0 + R_TENSILE * (wij * inv_wdx) ** N_TENSILE
+                    gam += vj * wij
+                    gnx += vj * gx
+                    gnz += vj * gz
+                    tnx += vj * tq * gx
+                    tnz += vj * tq * gz
+                    if both:                            # j's: ∇_jW_ji = −∇_iW_ij
+                        a[j, GAM] += vi * wij
+                        a[j, GNX] -= vi * gx
+                        a[j, GNZ] -= vi * gz
+                        a[j, TX] -= vi * tq * gx
+                        a[j, TZ] -= vi * tq * gz
                 sxx += gx * vx
                 sxz += gx * vz
                 szx += gz * vx
                 szz += gz * vz
                 lxx -= vj * gx * dx
                 lxz -= vj * gx * dz
-                lzx -= vj * gz * dx
                 lzz -= vj * gz * dz
             a[i, AX] += axx
             a[i, AZ] += azz
@@ -371,26 +399,39 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
             if corrected or gated:
                 a[i, LXX] += lxx
                 a[i, LXZ] += lxz
-                a[i, LZX] += lzx
                 a[i, LZZ] += lzz
             a[i, VX] += vxx
             a[i, VZ] += vzz
+            if gather:
+                a[i, GAM] += gam
+                a[i, GNX] += gnx
+                a[i, GNZ] += gnz
+                a[i, TX] += tnx
+                a[i, TZ] += tnz
+    w_0 = kernel(0.0, h)[0]
+    cap = CAP * prm.dx
     for i in prange(n):
         q = acc[0, i]
         for t in range(1, parts):
-            for c in range(SUMS):
+            for c in range(width):
                 q[c] += acc[t, i, c]
         if kind[i] == FLUID:
-            a_x, a_z, d = finish(q[AX], q[AZ], q[SXX], q[SXZ], q[SZX], q[SZZ], q[LXX], q[LXZ], q[LZX], q[LZZ], prm)
+            a_x, a_z, d = finish(q[AX], q[AZ], q[SXX], q[SXZ], q[SZX], q[SZZ], q[LXX], q[LXZ], q[LZZ], prm)
             ax[i] = a_x + q[BX] + q[VX] + prm.gx
             az[i] = a_z + q[BZ] + q[VZ] - prm.g
             drho[i] = d
             if gated:
-                gate_next[i] = flux_weight(q[LXX] * q[LZZ] - q[LXZ] * q[LZX], q[DIV], prm)
+                gate_next[i] = flux_weight(q[LXX] * q[LZZ] - q[LXZ] * q[LXZ], q[DIV], prm)
+            if gather:
+                sx[i], sz[i] = shift_of(w_0 * m[i] / rho[i] + q[GAM], q[TX], q[TZ], q[GNX], q[GNZ], shift_coef,
+                                        cap)
         else:
             drho[i] = q[SXX] + q[SZZ]
             if gated:
                 gate_next[i] = 1.0
+            if gather:
+                sx[i] = 0.0
+                sz[i] = 0.0
         abx[i] = q[CX]
         abz[i] = q[CZ]
 
@@ -404,16 +445,19 @@ _BUILT = {}
 
 
 def build_rates(scheme: str, correction: str, kernel: str, laminar: bool = False, sps: bool = False,
-                periodic: bool = False, wall_continuity: bool = False):
+                periodic: bool = False, wall_continuity: bool = False, gather: bool = False):
     """The rates kernel specialised for (scheme, correction, kernel), the viscous terms asked
-    for, a periodic domain and the walls' continuity (the paper's wall rule) (a kernel
-    without them has no trace of them), compiled once."""
+    for, a periodic domain, the walls' continuity (the paper's wall rule) and the gathering
+    of particle shifting's shift (a kernel without them has no trace of them), compiled
+    once."""
     key = (scheme, correction, kernel) + tuple(k for k, on in (("laminar", laminar), ("sps", sps),
                                                                 ("periodic", periodic),
-                                                                ("wall_continuity", wall_continuity)) if on)
+                                                                ("wall_continuity", wall_continuity),
+                                                                ("gather", gather)) if on)
     if key not in _BUILT:
         _BUILT[key] = specialise(rates_template, "_".join(key), kernel=KERNELS[kernel],
                                  finish=CORRECTIONS[correction], laminar=laminar, sps=sps,
                                  wall_continuity=wall_continuity, corrected=correction == "cspm",
+                                 gather=gather,
                                  separation=separation_part(periodic), **SCHEMES[scheme])
     return _BUILT[key]

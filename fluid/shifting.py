@@ -1,8 +1,7 @@
-"""Particle shifting: after each step's drift, every fluid particle is moved a little
-down the gradient of the particle concentration, which keeps the particles spread out
-evenly where low numerical dissipation lets them crowd or pair under breaking waves
-(docs/stability.md). The δ+-SPH form of Sun, Colagrossi, Marrone & Zhang (2017, eq. 13),
-after Lind et al. (2012):
+"""Particle shifting: every step, each fluid particle is moved a little down the gradient
+of the particle concentration, which keeps the particles spread out evenly where low
+numerical dissipation lets them crowd or pair under breaking waves (docs/stability.md).
+The δ+-SPH form of Sun, Colagrossi, Marrone & Zhang (2017, eq. 13), after Lind et al. (2012):
 
   δr_i = −C_s · CFL · Ma · (2h)² Σ_j [1 + R (W_ij / W(dx))^n] ∇_i W_ij V_j,
 
@@ -16,10 +15,18 @@ surface cuts (a thinner layer, Γ_i < 0.9, would shift the rows beneath in full 
 them into the surface layer: docs/validation/stability.md), and is not shifted at all
 below 0.6 (a splash or the surface row itself); the surface normal is −∇Γ/|∇Γ|. A shift
 is never longer than 0.1 dx. Each particle's density changes by the volume the shifts
-give it, the continuity equation over the displacement (``shift_density_template``), so
-the water's volume holds; density and velocity are not re-interpolated to the new
-position (the shifts are small and that first-order correction is left out, as in Sun
-et al.).
+give it, the continuity equation over the displacement,
+Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij, so the water's volume holds; density and
+velocity are not re-interpolated to the new position (the shifts are small and that
+first-order correction is left out, as in Sun et al.).
+
+The shift's sums cost no pass of their own: the rates pass in the middle of the step
+gathers Γ, ∇Γ and the tensile sum at the positions x^{n+½} (fluid/rates.py), as
+DualSPHysics computes its shift in the force pass, and the shift is applied after the
+step's drift. The density change has a pass of its own over the drifted positions, before
+they are shifted: taken at the positions the shift made, it comes out larger wherever the
+shift parts crowded pairs (|∇W| grows with r inside r = dx), enough to tear a dam break's
+water off its wall.
 """
 import math
 
@@ -36,71 +43,45 @@ SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
 
 
+@njit(cache=True, inline="always")
+def shift_of(gamma, tx, tz, nx, nz, coef, cap):
+    """The shift of a fluid particle from its sums: kernel sum Γ (self included), tensile
+    sum T = Σ_j V_j [1 + R (W_ij/W(dx))^n] ∇_iW_ij and ∇Γ = Σ_j V_j ∇_iW_ij; δr = −coef T,
+    none below Γ = SPLASH, only its part along the surface below Γ = SURFACE, at most cap
+    long."""
+    if gamma < SPLASH:
+        return 0.0, 0.0
+    ox = -coef * tx
+    oz = -coef * tz
+    if gamma < SURFACE:
+        norm = math.sqrt(nx * nx + nz * nz)
+        if norm > 0.0:
+            ex = -nx / norm        # outward normal, −∇Γ/|∇Γ|
+            ez = -nz / norm
+            along = ox * ex + oz * ez
+            ox -= along * ex
+            oz -= along * ez
+    size = math.sqrt(ox * ox + oz * oz)
+    if size > cap:
+        ox *= cap / size
+        oz *= cap / size
+    return ox, oz
+
+
 @njit(cache=True, parallel=True)
 def volumes(m, rho, vol):
-    """vol: V = m/ρ of every particle, so that the pair loops read V_j rather than divide
-    once per pair (the shift and its density change share it: ρ changes only after both)."""
+    """vol: V = m/ρ of every particle, so that the pair loop reads V_j rather than divide
+    once per pair."""
     for i in prange(m.size):
         vol[i] = m[i] / rho[i]
-
-
-def shift_template(x, z, vol, kind, nbr, nn, h, dx, coef, period, sx, sz):
-    """sx, sz: the shift of every fluid particle (0 for the others); ``vol``: each particle's
-    volume m/ρ (``volumes``); ``period``: of a domain periodic in x (0: none). Parts:
-    ``kernel``, ``separation`` (rates.py)."""
-    inv_wdx = 1.0 / kernel(dx, h)[0]
-    w_0 = kernel(0.0, h)[0]
-    cap = CAP * dx
-    r2max = (SUPPORT * h) ** 2
-    for i in prange(x.size):
-        ox = 0.0
-        oz = 0.0
-        if kind[i] == FLUID:
-            gx = 0.0
-            gz = 0.0
-            nx = 0.0
-            nz = 0.0
-            gamma = w_0 * vol[i]
-            for s in range(nn[i]):
-                j = nbr[i, s]
-                rx = separation(x[i] - x[j], period)
-                rz = z[i] - z[j]
-                r2 = rx * rx + rz * rz
-                if r2 >= r2max:                         # in the row's skin, beyond the support
-                    continue
-                wij, f = kernel(math.sqrt(r2), h)
-                v = vol[j]
-                gamma += v * wij
-                q = wij * inv_wdx
-                t = v * f * (1.0 + R_TENSILE * q ** N_TENSILE)
-                gx += t * rx
-                gz += t * rz
-                nx += v * f * rx
-                nz += v * f * rz
-            if gamma >= SPLASH:
-                ox = -coef * gx
-                oz = -coef * gz
-                if gamma < SURFACE:
-                    norm = math.sqrt(nx * nx + nz * nz)
-                    if norm > 0.0:
-                        ex = -nx / norm        # outward normal, −∇Γ/|∇Γ|, ∇Γ = Σ V F r_ij
-                        ez = -nz / norm
-                        along = ox * ex + oz * ez
-                        ox -= along * ex
-                        oz -= along * ez
-                size = math.sqrt(ox * ox + oz * oz)
-                if size > cap:
-                    ox *= cap / size
-                    oz *= cap / size
-        sx[i] = ox
-        sz[i] = oz
 
 
 def shift_density_template(x, z, rho, vol, kind, nbr, nn, h, period, sx, sz, drho):
     """drho: the density change of every fluid particle that its neighbours' and its own
     shift make, the continuity equation over the displacement, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij
-    (boundary particles do not shift); ``vol``: as in ``shift_template``. Parts: ``kernel``,
-    ``separation``."""
+    (boundary particles do not shift); ``vol``: each particle's volume m/ρ (``volumes``);
+    ``period``: of a domain periodic in x (0: none). Parts: ``kernel``, ``separation``
+    (rates.py)."""
     r2max = (SUPPORT * h) ** 2
     for i in prange(x.size):
         d = 0.0
@@ -121,42 +102,37 @@ def shift_density_template(x, z, rho, vol, kind, nbr, nn, h, period, sx, sz, drh
 _BUILT = {}
 
 
-def build_shift(kernel: str, periodic: bool = False):
-    """The shifting kernels (shift, density change) for a smoothing kernel and a domain with
-    ends or periodic in x, compiled once."""
+def build_shift_density(kernel: str, periodic: bool = False):
+    """The shift's density-change kernel for a smoothing kernel and a domain with ends or
+    periodic in x, compiled once."""
     key = (kernel, periodic)
     if key not in _BUILT:
-        tag, parts = kernel + ("_periodic" if periodic else ""), dict(kernel=KERNELS[kernel],
-                                                                      separation=separation_part(periodic))
-        _BUILT[key] = specialise(shift_template, tag, **parts), specialise(shift_density_template, tag, **parts)
+        _BUILT[key] = specialise(shift_density_template, kernel + ("_periodic" if periodic else ""),
+                                 kernel=KERNELS[kernel], separation=separation_part(periodic))
     return _BUILT[key]
 
 
 class Shifting:
-    """The shift of a solver's fluid particles, computed (``shifts``) and applied (``apply``)
-    once a step."""
+    """The shift of a solver's fluid particles: ``sx, sz`` (m), written by the rates pass in
+    the middle of a step (``coefficient``), and applied after its drift (``apply``)."""
 
     def __init__(self, strength: float, kernel: str, n: int, periodic: bool = False):
         self.strength = strength
-        self._shift, self._density = build_shift(kernel, periodic)
+        self._density = build_shift_density(kernel, periodic)
         self.sx, self.sz, self.drho, self.vol = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
 
-    def shifts(self, solver, vmax, dt):
-        """The shift (sx, sz) of every particle of ``solver`` for a step dt whose largest
-        speed was vmax: coef = C_s · CFL · Ma · (2h)² = 4 C_s h vmax dt, with the step's own
-        Courant number CFL = c0 dt / h and Ma = vmax / c0."""
-        P, s = solver.particles, solver.search
-        coef = 4.0 * self.strength * solver.h * vmax * dt
-        volumes(P.m, P.rho, self.vol)
-        self._shift(P.x, P.z, self.vol, P.kind, s.nbr, s.nn, solver.h, solver.dx, coef, s.period, self.sx, self.sz)
-        return self.sx, self.sz
+    def coefficient(self, h, vmax, dt):
+        """coef = C_s · CFL · Ma · (2h)² = 4 C_s h vmax dt for a step dt whose largest speed was
+        vmax, with the step's own Courant number CFL = c0 dt / h and Ma = vmax / c0."""
+        return 4.0 * self.strength * h * vmax * dt
 
-    def apply(self, solver, vmax, dt):
-        """Move the fluid particles of ``solver`` by their shift and change their density by
-        the volume the shift gives them."""
-        sx, sz = self.shifts(solver, vmax, dt)
+    def apply(self, solver):
+        """Change the density of the fluid particles of ``solver`` by the volume their shift
+        gives them, then move them by it."""
         P, s = solver.particles, solver.search
-        self._density(P.x, P.z, P.rho, self.vol, P.kind, s.nbr, s.nn, solver.h, s.period, sx, sz, self.drho)
-        P.x += sx
-        P.z += sz
+        volumes(P.m, P.rho, self.vol)
+        self._density(P.x, P.z, P.rho, self.vol, P.kind, s.nbr, s.nn, solver.h, s.period, self.sx, self.sz,
+                      self.drho)
         P.rho += self.drho
+        P.x += self.sx
+        P.z += self.sz

@@ -55,9 +55,11 @@ class FluidSolver:
         self.prm = rates.PairParams(h=self.h, c0=self.c0, rho0=c.rho0, g=c.gravity, b=self.b, alpha=c.alpha,
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
                                     extrapolated=float(self._extrapolate is not None), nu=c.viscosity,
-                                    period=self.period, gx=c.body_force)
-        self._rates = rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps, periodic,
-                                        wall_continuity=self._extrapolate is None)
+                                    period=self.period, gx=c.body_force, dx=c.dx)
+        self._rates, self._rates_shifting = (
+            rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps, periodic,
+                              wall_continuity=self._extrapolate is None, gather=gather) if use else None
+            for gather, use in ((False, True), (True, c.shifting > 0.0)))   # the second gathers the shift
         self._body_forces = build_body_forces(c.scheme, c.kernel, laminar, periodic) if self.moving else None
         n = self.particles.n
         self._sps = viscosity.build_sps(c.kernel, periodic) if sps else None
@@ -71,6 +73,7 @@ class FluidSolver:
         self.phi, self._phi_next = np.ones(n), np.ones(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self._acc = None                      # the rates kernel's scratch (rates.scratch)
+        self._no_shift = (np.zeros(0), np.zeros(0))
         self.saved = [np.empty(n) for _ in range(2)]
         self.codes = np.zeros(n, np.int8)
         self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
@@ -227,13 +230,18 @@ class FluidSolver:
         """(ug, wg): the velocity of every boundary particle as the laminar term sees it."""
         return self.ghost if self.ghost is not None else (self.particles.u, self.particles.w)
 
-    def _evaluate_rates(self):
-        P, s = self.particles, self.search
+    def _evaluate_rates(self, shift_coef=None):
+        """The rates (drho, ax, az, abx, abz) of the present state; with a ``shift_coef``
+        (shifting.py) the pass also writes the shift of every particle (self.shifting)."""
+        P, s, sh = self.particles, self.search, self.shifting
         if self._sps is not None:
             self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, self.period, *self.tau)
-        self._acc = rates.scratch(P.n, self._acc)
-        self._rates(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, self.phi, self._phi_next, P.kind, s.nbr, s.nn,
-                    self.prm, self.tau, *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc)
+        self._acc = rates.scratch(P.n, self._acc, sh is not None)
+        kernel, (sx, sz) = ((self._rates, self._no_shift) if shift_coef is None else
+                            (self._rates_shifting, (sh.sx, sh.sz)))
+        kernel(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, self.phi, self._phi_next, P.kind, s.nbr, s.nn,
+               self.prm, self.tau, *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc, sx, sz,
+               0.0 if shift_coef is None else shift_coef)
         if self.gated:
             self.phi, self._phi_next = self._phi_next, self.phi
 
@@ -251,11 +259,13 @@ class FluidSolver:
         integrate.open_step(P.x, P.z, P.u, P.w, P.rho, P.kind, u0, w0, self.drho, self.ax, self.az, dt)
         self.move_boundaries(self.t + 0.5 * dt)
         self._refresh_pressure()
-        self._evaluate_rates()
+        sh = self.shifting
+        # with shifting, the shift from the sums at x^{n+½} (shifting.py)
+        self._evaluate_rates(None if sh is None else sh.coefficient(self.h, math.sqrt(vmax2), dt))
         self.observe_boundaries(self.t + 0.5 * dt, dt)
         integrate.kick_drift(P.x, P.z, P.u, P.w, P.kind, u0, w0, self.ax, self.az, dt)
-        if self.shifting is not None:
-            self.shifting.apply(self, math.sqrt(vmax2), dt)
+        if sh is not None:
+            sh.apply(self)
         for zone in self.damping:
             zone.apply(P, dt)
         self.move_boundaries(self.t + dt)

@@ -5,9 +5,11 @@ import pytest
 from fluid import boundary, eos, rates, viscosity
 from fluid.kernels import cubic_spline, wendland_c2
 from fluid.neighbours import NeighbourSearch
-from fluid.shifting import build_shift
+from fluid.shifting import build_shift_density
 
 from . import reference
+
+NO_SHIFT = (np.zeros(0), np.zeros(0))      # the rates kernel's shift arrays when it gathers none
 
 
 @pytest.mark.parametrize("kernel", [cubic_spline, wendland_c2])
@@ -168,7 +170,7 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
     gate_next = np.full(x.size, -1.0)
     rates.build_rates(scheme, correction, kernel, nu > 0, sps, wall_continuity=not extrapolated)(
         x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, s.nbr, s.nn, prm, tau, ug, wg, drho, ax, az, abx,
-        abz, rates.scratch(x.size))
+        abz, rates.scratch(x.size), *NO_SHIFT, 0.0)
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
                           correction == "cspm", kern, normals, nu, tau_ref, (ug, wg), gate)
     if extrapolated:                   # a wall's density comes from its pressure: no continuity for it
@@ -196,7 +198,7 @@ def _flux_weights(x, z, u, w, rho, m, kind, h, c0, kernel):
     out = [np.zeros(x.size) for _ in range(5)]
     rates.build_rates("riemann", "none", kernel)(x, z, u, w, rho, p, m, zero, zero, np.ones(x.size), phi, kind,
                                                 s.nbr, s.nn, prm, tuple(np.zeros(0) for _ in range(3)), u, w, *out,
-                                                rates.scratch(x.size))
+                                                rates.scratch(x.size), *NO_SHIFT, 0.0)
     return phi
 
 
@@ -227,6 +229,26 @@ def test_flux_gate_matches_reference(kernel):
     assert np.all(phi[middle & (z < 0.055)] == 1.0)
 
 
+def _shift_pass(kernel, x, z, rho, m, kind, dx, coef):
+    """The shift (sx, sz) the rates kernel's pass that gathers it gives for ``coef`` on a still
+    patch, its neighbour table built with the solver's skin."""
+    h = 2.0 * dx
+    s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)
+    s.update(x, z, kind)
+    zero = np.zeros(x.size)
+    p = np.zeros(x.size)
+    b = eos.tait_b(1000.0, 20.0)
+    eos.update_fluid_pressure(rho, kind, p, 1000.0, b)
+    prm = rates.PairParams(h=h, c0=20.0, rho0=1000.0, g=9.81, b=b, alpha=0.0, delta=0.0, det_lo=0.3, det_hi=0.6,
+                           beta_min=0.0, extrapolated=1.0, dx=dx)
+    sx, sz = np.zeros(x.size), np.zeros(x.size)
+    out = [np.zeros(x.size) for _ in range(5)]
+    rates.build_rates("riemann", "none", kernel, gather=True)(
+        x, z, zero, zero, rho, p, m, zero, zero, np.ones(x.size), zero.copy(), kind, s.nbr, s.nn, prm,
+        tuple(np.zeros(0) for _ in range(3)), zero, zero, *out, rates.scratch(x.size, shifting=True), sx, sz, coef)
+    return sx, sz
+
+
 @pytest.mark.parametrize("kernel", ["cubic", "wendland"])
 def test_shift_density_change_matches_reference(kernel):
     """Particle shifting's density change, Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij over fluid
@@ -238,7 +260,7 @@ def test_shift_density_change_matches_reference(kernel):
     rng = np.random.default_rng(6)
     sx, sz = (np.where(kind == 0, rng.uniform(-0.1, 0.1, x.size) * dx, 0.0) for _ in range(2))
     drho = np.zeros(x.size)
-    build_shift(kernel)[1](x, z, rho, m / rho, kind, s.nbr, s.nn, h, 0.0, sx, sz, drho)
+    build_shift_density(kernel)(x, z, rho, m / rho, kind, s.nbr, s.nn, h, 0.0, sx, sz, drho)
     ref = reference.shift_density(x, z, rho, m, kind, h, sx, sz,
                                   {"cubic": reference.cubic, "wendland": reference.wendland}[kernel])
     assert np.abs(ref[kind != 0]).max() == 0 and np.abs(ref).max() > 0
@@ -247,18 +269,15 @@ def test_shift_density_change_matches_reference(kernel):
 
 @pytest.mark.parametrize("kernel", ["cubic", "wendland"])
 def test_shift_matches_reference(kernel):
-    """Particle shifting's shift (fluid/shifting.py) as its O(N²) twin gives it, to round-off,
-    on a random patch with splashes (no shift), near-surface particles (the shift along the
-    surface only), interior ones, and shifts both under and at the 0.1 dx cap."""
+    """Particle shifting's shift (fluid/shifting.py) as the rates kernel gathers it and its
+    O(N²) twin gives it, to round-off, on a random patch with splashes (no shift),
+    near-surface particles (the shift along the surface only), interior ones, and shifts
+    both under and at the 0.1 dx cap."""
     x, z, u, w, rho, m, kind, dx = _layout(5, rows=2)
-    h = 2.0 * dx
-    s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)
-    s.update(x, z, kind)
     coef = 4e-5
-    sx, sz = np.zeros(x.size), np.zeros(x.size)
-    build_shift(kernel)[0](x, z, m / rho, kind, s.nbr, s.nn, h, dx, coef, 0.0, sx, sz)
+    sx, sz = _shift_pass(kernel, x, z, rho, m, kind, dx, coef)
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
-    ref = reference.shift(x, z, rho, m, kind, h, dx, coef, kern)
+    ref = reference.shift(x, z, rho, m, kind, 2.0 * dx, dx, coef, kern)
     size = np.hypot(*ref)[kind == 0]
     assert (size == 0).sum() >= 1 and (np.abs(size - 0.1 * dx) < 1e-12 * dx).sum() >= 5
     assert ((size > 0) & (size < 0.099 * dx)).sum() >= 5

@@ -11,7 +11,7 @@ from coupling.runner import Simulation
 from coupling.scene import load_scene
 from fluid.particles import FLUID
 from fluid.kernels import KERNELS
-from fluid.shifting import CAP, N_TENSILE, R_TENSILE, SPLASH, SURFACE, Shifting
+from fluid.shifting import CAP, N_TENSILE, R_TENSILE, SPLASH, SURFACE
 
 from ..conftest import write_tank
 
@@ -25,10 +25,11 @@ def tank(tmp_path):
 
 
 def shifts(sim, vmax=1.0, dt=1e-4):
+    """The shift the rates pass in the middle of a step would give the particles as they lie."""
     f = sim.fluid
     f.search.update(f.particles.x, f.particles.z, f.particles.kind)
-    sx, sz = Shifting(1.0, f.kernel, f.particles.n).shifts(f, vmax, dt)
-    return sx.copy(), sz.copy()
+    f._evaluate_rates(f.shifting.coefficient(f.h, vmax, dt))
+    return f.shifting.sx.copy(), f.shifting.sz.copy()
 
 
 def interior(P, dx, margin=5):

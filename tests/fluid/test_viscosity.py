@@ -111,7 +111,7 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
         ax, az = solver.ax.copy(), solver.az.copy()
         drho, bx, bz, cx, cz = (np.zeros(P.n) for _ in range(5))
         without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, solver.phi, solver.phi.copy(), P.kind, s.nbr, s.nn,
-                solver.prm, none, *solver._ghost(), drho, bx, bz, cx, cz, rates.scratch(P.n))
+                solver.prm, none, *solver._ghost(), drho, bx, bz, cx, cz, rates.scratch(P.n), *none[:2], 0.0)
         f = P.kind == FLUID
         power.append(float((P.m[f] * ((ax - bx)[f] * P.u[f] + (az - bz)[f] * P.w[f])).sum()))
     work = np.trapezoid(power, times)
@@ -121,13 +121,21 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
     assert abs(work) < 0.05 * potential          # a sub-grid model, not the flow's main dissipation
 
 
+SHIFT_PASSES = ("", "_gather")          # the dam break shifts: the second gathers the shift
+
+
+def kernels(sim):
+    """The names of the rates kernels the run's solver was built with."""
+    return {k.py_func.__qualname__ for k in (sim.fluid._rates, sim.fluid._rates_shifting)}
+
+
 def test_a_run_without_viscosity_or_turbulence_computes_neither():
     """No `viscosity` and no `turbulence` in the scene: the rates kernel is the one
     specialised without either term, and no SPS stress is computed or stored."""
     sim = Simulation(load_scene(DAM_BREAK, ["fluid.dx=0.05"]), DAM_BREAK)
     assert sim.fluid._sps is None and all(t.size == 0 for t in sim.fluid.tau)
-    assert sim.fluid._rates.py_func.__qualname__ == "rates_template__riemann_none_wendland"
+    assert kernels(sim) == {"rates_template__riemann_none_wendland" + tag for tag in SHIFT_PASSES}
     assert sim.fluid.ghost is None
     sim = Simulation(load_scene(DAM_BREAK, ["fluid.dx=0.05", "fluid.viscosity=1e-6", 'fluid.turbulence="sps"']),
                      DAM_BREAK)
-    assert sim.fluid._rates.py_func.__qualname__ == "rates_template__riemann_none_wendland_laminar_sps"
+    assert kernels(sim) == {"rates_template__riemann_none_wendland_laminar_sps" + tag for tag in SHIFT_PASSES}
