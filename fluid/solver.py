@@ -1,6 +1,7 @@
 """The assembled fluid solver: particles, neighbour search, the specialised rates
 kernel and the two-stage step, with a health check after every step."""
 import contextlib
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import fields
@@ -56,10 +57,11 @@ class FluidSolver:
                                     delta=c.delta, det_lo=0.3, det_hi=0.6, beta_min=c.beta_min,
                                     extrapolated=float(self._extrapolate is not None), nu=c.viscosity,
                                     period=self.period, gx=c.body_force, dx=c.dx)
-        self._rates, self._rates_shifting = (
-            rates.build_rates(c.scheme, c.correction, c.kernel, laminar, sps, periodic,
-                              wall_continuity=self._extrapolate is None, gather=gather) if use else None
-            for gather, use in ((False, True), (True, c.shifting > 0.0)))   # the second gathers the shift
+        build = functools.partial(rates.build_rates, c.scheme, c.correction, c.kernel, laminar, sps, periodic,
+                                  wall_continuity=self._extrapolate is None)
+        # the rates kernel, and with shifting the one that also gathers the shift (shifting.py)
+        self._rates = build()
+        self._rates_shifting = build(gather=True) if c.shifting > 0.0 else None
         self._body_forces = build_body_forces(c.scheme, c.kernel, laminar, periodic) if self.moving else None
         n = self.particles.n
         self._sps = viscosity.build_sps(c.kernel, periodic) if sps else None
