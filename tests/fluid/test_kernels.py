@@ -10,6 +10,7 @@ from fluid.shifting import build_shift_density
 from . import reference
 
 NO_SHIFT = (np.zeros(0), np.zeros(0))      # the rates kernel's shift arrays when it gathers none
+NO_TAU = tuple(np.zeros(0) for _ in range(3))      # its SPS stress when there is none
 
 
 @pytest.mark.parametrize("kernel", [cubic_spline, wendland_c2])
@@ -185,21 +186,25 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
         assert np.all(gate_next == -1.0)
 
 
-def _flux_weights(x, z, u, w, rho, m, kind, h, c0, kernel):
-    """The flux weights φ the Riemann rates kernel gathers (its ``gate_next``)."""
+def _riemann_pass(x, z, u, w, rho, m, kind, h, c0, kernel, dx=0.0, coef=None):
+    """What one pass of the Riemann rates kernel gathers besides the rates: the flux weights φ
+    (its ``gate_next``) and, with a shift coefficient ``coef`` (the kernel that gathers the
+    shift, at spacing dx), the shift (sx, sz); returns (φ, sx, sz)."""
     s = NeighbourSearch((x.min() - h, x.max() + h, z.min() - h, z.max() + h), x.size, h, h / 2, 0.5 * h)
     s.update(x, z, kind)
     b = eos.tait_b(1000.0, c0)
     p = np.zeros(x.size)
     eos.update_fluid_pressure(rho, kind, p, 1000.0, b)
     prm = rates.PairParams(h=h, c0=c0, rho0=1000.0, g=9.81, b=b, alpha=0.0, delta=0.0, det_lo=0.3, det_hi=0.6,
-                           beta_min=0.0, extrapolated=0.0)
+                           beta_min=0.0, extrapolated=0.0, dx=dx)
     phi, zero = np.zeros(x.size), np.zeros(x.size)
     out = [np.zeros(x.size) for _ in range(5)]
-    rates.build_rates("riemann", "none", kernel)(x, z, u, w, rho, p, m, zero, zero, np.ones(x.size), phi, kind,
-                                                s.nbr, s.nn, prm, tuple(np.zeros(0) for _ in range(3)), u, w, *out,
-                                                rates.scratch(x.size), *NO_SHIFT, 0.0)
-    return phi
+    gather = coef is not None
+    shift = (np.zeros(x.size), np.zeros(x.size)) if gather else NO_SHIFT
+    rates.build_rates("riemann", "none", kernel, gather=gather)(
+        x, z, u, w, rho, p, m, zero, zero, np.ones(x.size), phi, kind, s.nbr, s.nn, prm, NO_TAU, u, w, *out,
+        rates.scratch(x.size, shifting=gather), *shift, coef if gather else 0.0)
+    return (phi,) + shift
 
 
 @pytest.mark.parametrize("kernel", ["cubic", "wendland"])
@@ -213,7 +218,7 @@ def test_flux_gate_matches_reference(kernel):
     x, z, u, w, rho, m, kind, dx = _layout(8, rows=3)
     h, c0 = 2.0 * dx, 40.0
     u, w = 0.05 * u, 0.05 * w
-    phi = _flux_weights(x, z, u, w, rho, m, kind, h, c0, kernel)
+    phi = _riemann_pass(x, z, u, w, rho, m, kind, h, c0, kernel)[0]
     ref = reference.flux_gate(x, z, u, w, rho, m, kind, h, c0, kern)
     assert ((ref > 0) & (ref < 1)).any() and (ref[kind == 0] == 1).any()
     np.testing.assert_allclose(phi, ref, rtol=1e-9, atol=1e-12)
@@ -221,32 +226,12 @@ def test_flux_gate_matches_reference(kernel):
     x, z = gx.ravel(), gz.ravel()
     kind = np.where(z < 0, 1, 0).astype(np.int8)
     rho, zero = np.full(x.size, 1000.0), np.zeros(x.size)
-    phi = _flux_weights(x, z, zero, zero, rho, rho * dx * dx, kind, h, c0, kernel)
+    phi = _riemann_pass(x, z, zero, zero, rho, rho * dx * dx, kind, h, c0, kernel)[0]
     np.testing.assert_allclose(phi, reference.flux_gate(x, z, zero, zero, rho, rho * dx * dx, kind, h, c0, kern),
                                rtol=1e-9, atol=1e-12)
     middle = (x > 5 * dx) & (x < 14 * dx)
     assert np.all(phi[middle & (z > 0.085)] == 0.0)
     assert np.all(phi[middle & (z < 0.055)] == 1.0)
-
-
-def _shift_pass(kernel, x, z, rho, m, kind, dx, coef):
-    """The shift (sx, sz) the rates kernel's pass that gathers it gives for ``coef`` on a still
-    patch, its neighbour table built with the solver's skin."""
-    h = 2.0 * dx
-    s = NeighbourSearch((-0.05, 0.13, -0.05, 0.11), x.size, h, dx, 0.5 * h)
-    s.update(x, z, kind)
-    zero = np.zeros(x.size)
-    p = np.zeros(x.size)
-    b = eos.tait_b(1000.0, 20.0)
-    eos.update_fluid_pressure(rho, kind, p, 1000.0, b)
-    prm = rates.PairParams(h=h, c0=20.0, rho0=1000.0, g=9.81, b=b, alpha=0.0, delta=0.0, det_lo=0.3, det_hi=0.6,
-                           beta_min=0.0, extrapolated=1.0, dx=dx)
-    sx, sz = np.zeros(x.size), np.zeros(x.size)
-    out = [np.zeros(x.size) for _ in range(5)]
-    rates.build_rates("riemann", "none", kernel, gather=True)(
-        x, z, zero, zero, rho, p, m, zero, zero, np.ones(x.size), zero.copy(), kind, s.nbr, s.nn, prm,
-        tuple(np.zeros(0) for _ in range(3)), zero, zero, *out, rates.scratch(x.size, shifting=True), sx, sz, coef)
-    return sx, sz
 
 
 @pytest.mark.parametrize("kernel", ["cubic", "wendland"])
@@ -275,7 +260,8 @@ def test_shift_matches_reference(kernel):
     both under and at the 0.1 dx cap."""
     x, z, u, w, rho, m, kind, dx = _layout(5, rows=2)
     coef = 4e-5
-    sx, sz = _shift_pass(kernel, x, z, rho, m, kind, dx, coef)
+    zero = np.zeros(x.size)
+    _, sx, sz = _riemann_pass(x, z, zero, zero, rho, m, kind, 2.0 * dx, 20.0, kernel, dx, coef)
     kern = {"cubic": reference.cubic, "wendland": reference.wendland}[kernel]
     ref = reference.shift(x, z, rho, m, kind, 2.0 * dx, dx, coef, kern)
     size = np.hypot(*ref)[kind == 0]
