@@ -54,9 +54,10 @@ SCHEMA = {
                           "paper's cspm", ("none", "cspm")),
         "alpha": Key(float, 0.02, "", "artificial viscosity α (classic scheme)", low=0.0),
         "delta": Key(float, 0.1, "", "δ-SPH density diffusion coefficient (classic scheme)", low=0.0),
-        "shifting": Key(float, 1.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017; fluid/shifting.py), "
-                        "its displacement carried in the continuity equation: 0 off, 1 their value; keeps the "
-                        "particles evenly spread under breaking waves", low=0.0),
+        "shifting": Key(float, 1.0, "", "particle shifting strength C_s (δ+-SPH, Sun et al. 2017, for particles "
+                        "closer than 0.95 dx to a neighbour; fluid/shifting.py), its displacement carried in the "
+                        "continuity equation: 0 off, 1 their value; keeps the particles evenly spread under "
+                        "breaking waves", low=0.0),
         "viscosity": Key(float, 0.0, "m²/s", "laminar kinematic viscosity ν (Lo & Shao 2002; fluid/viscosity.py); "
                          "water's is 1.0e-6 at 20 °C; 0 means no viscous term is computed", low=0.0),
         "turbulence": Key(str, "none", "", "sps: the sub-particle-scale eddy viscosity and stress of Dalrymple & "

@@ -215,10 +215,11 @@ def finish_cspm(axx, azz, sxx, sxz, szx, szz, lxx, lxz, lzz, prm):
 # S = Σ ∇W ⊗ v (continuity), L (the CSPM matrix, and the flux gate's det L; symmetric, so
 # one off-diagonal), V (the viscous terms, uncorrected), D = Σ V_j (u_j − u_i)·∇_iW_ij (∇·u,
 # for the flux gate), and in the pass that gathers particle shifting's sums
-# (fluid/shifting.py) the kernel sum Γ, its gradient ∇Γ and the tensile sum T.
+# (fluid/shifting.py) the kernel sum Γ, its gradient ∇Γ, the tensile sum T and, last,
+# the distance to the nearest neighbour of any kind (merged across threads by min, not sum).
 AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZZ, VX, VZ, DIV = range(16)
-GAM, GNX, GNZ, TX, TZ = range(16, 21)
-SUMS, SHIFT_SUMS = 16, 21
+GAM, GNX, GNZ, TX, TZ, NEAR = range(16, 22)
+SUMS, SHIFT_SUMS = 16, 22
 
 
 def scratch(n, acc=None, shifting=False):
@@ -268,6 +269,8 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
     for t in prange(parts):
         a = acc[t]
         a[:, :width] = 0.0
+        if gather:
+            a[:, NEAR] = math.inf
         for i in range(t * n // parts, (t + 1) * n // parts):
             fluid_i = kind[i] == FLUID
             if not (fluid_i or (wall_continuity and continuity)):
@@ -293,6 +296,7 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
             gnz = 0.0
             tnx = 0.0
             tnz = 0.0
+            near = math.inf
             vi = m[i] * (1.0 / rho[i])
             for k in range(nn[i]):
                 j = nbr[i, k]
@@ -375,7 +379,9 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
                     gnz += vj * gz
                     tnx += vj * tq * gx
                     tnz += vj * tq * gz
+                    near = min(near, r)
                     if both:                            # j's: ∇_jW_ji = −∇_iW_ij
+                        a[j, NEAR] = min(a[j, NEAR], r)
                         a[j, GAM] += vi * wij
                         a[j, GNX] -= vi * gx
                         a[j, GNZ] -= vi * gz
@@ -415,13 +421,16 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
                 a[i, GNZ] += gnz
                 a[i, TX] += tnx
                 a[i, TZ] += tnz
+                a[i, NEAR] = min(a[i, NEAR], near)
     w_0 = kernel(0.0, h)[0]
     cap = CAP * prm.dx
     for i in prange(n):
         q = acc[0, i]
         for t in range(1, parts):
-            for c in range(width):
+            for c in range(NEAR if gather else width):
                 q[c] += acc[t, i, c]
+            if gather:
+                q[NEAR] = min(q[NEAR], acc[t, i, NEAR])
         if kind[i] == FLUID:
             a_x, a_z, d = finish(q[AX], q[AZ], q[SXX], q[SXZ], q[SZX], q[SZZ], q[LXX], q[LXZ], q[LZZ], prm)
             ax[i] = a_x + q[BX] + q[VX] + prm.gx
@@ -431,8 +440,8 @@ def rates_template(x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, nbr, nn
             if gated:
                 gate_next[i] = flux_weight(q[LXX] * q[LZZ] - q[LXZ] * q[LXZ], q[DIV], prm)
             if gather:
-                sx[i], sz[i] = shift_of(w_0 * m[i] / rho[i] + q[GAM], q[TX], q[TZ], q[GNX], q[GNZ], shift_coef,
-                                        cap)
+                sx[i], sz[i] = shift_of(w_0 * m[i] / rho[i] + q[GAM], q[TX], q[TZ], q[GNX], q[GNZ],
+                                        q[NEAR] / prm.dx, shift_coef, cap)
         else:
             if continuity:
                 drho[i] = q[SXX] + q[SZZ]

@@ -1,13 +1,21 @@
-"""Particle shifting: every step, each fluid particle is moved a little down the gradient
-of the particle concentration, which keeps the particles spread out evenly where low
-numerical dissipation lets them crowd or pair under breaking waves (docs/stability.md).
-The δ+-SPH form of Sun, Colagrossi, Marrone & Zhang (2017, eq. 13), after Lind et al. (2012):
+"""Particle shifting: every step, each fluid particle that has come too close to a
+neighbour is moved a little down the gradient of the particle concentration, which keeps
+the particles spread out where low numerical dissipation lets them crowd or pair under
+breaking waves (docs/stability.md). The δ+-SPH form of Sun, Colagrossi, Marrone & Zhang
+(2017, eq. 13), after Lind et al. (2012), times a crowding factor g_i:
 
-  δr_i = −C_s · CFL · Ma · (2h)² Σ_j [1 + R (W_ij / W(dx))^n] ∇_i W_ij V_j,
+  δr_i = −C_s · g_i · CFL · Ma · (2h)² Σ_j [1 + R (W_ij / W(dx))^n] ∇_i W_ij V_j,
 
 Ma = max|u| / c0, R = 0.2, n = 4 (the tensile term that keeps pairs apart), the sum
 over fluid and boundary neighbours (boundaries repel) and C_s the scene's
-``fluid.shifting`` (1 is Sun et al.'s value, 0 switches it off). Near the free surface
+``fluid.shifting`` (1 is Sun et al.'s value, 0 switches it off). g_i is 1
+where the particle's nearest neighbour of any kind is closer than 0.85 dx, 0 beyond
+0.95 dx and linear between. Shifted everywhere, as Sun et al. shift, a travelling wave's
+particles get small shifts from the lattice's ordinary unevenness, and these act as a
+viscosity that damps the wave (an irregular sea lost 5 % more of its height over one peak
+wavelength: docs/validation/wave_flume.md); gated, the shift works only where particles
+crowd and pair, and keeps breaking waves' particles as evenly spread as the shift in full
+did. Near the free surface
 the concentration gradient is the surface's own: there the shift keeps only its part
 along the surface. A particle counts as near the surface when its kernel sum
 Γ_i = Σ_j V_j W_ij (self included) is below 0.99, the whole layer whose kernel the
@@ -41,18 +49,28 @@ from .specialise import specialise
 R_TENSILE, N_TENSILE = 0.2, 4
 SURFACE, SPLASH = 0.99, 0.6
 CAP = 0.1          # largest shift, in dx
+CROWDED, SPREAD = 0.85, 0.95    # nearest neighbour (in dx): shifted in full below, not at all above
 
 
 @njit(cache=True, inline="always")
-def shift_of(gamma, tx, tz, nx, nz, coef, cap):
+def crowding(near):
+    """The part of its δ+ shift a fluid particle gets from the distance to its nearest
+    neighbour of any kind, ``near`` (in dx): 1 closer than CROWDED, 0 beyond SPREAD, linear
+    between."""
+    return min(max((SPREAD - near) / (SPREAD - CROWDED), 0.0), 1.0)
+
+
+@njit(cache=True, inline="always")
+def shift_of(gamma, tx, tz, nx, nz, near, coef, cap):
     """The shift of a fluid particle from its sums: kernel sum Γ (self included), tensile
-    sum T = Σ_j V_j [1 + R (W_ij/W(dx))^n] ∇_iW_ij and ∇Γ = Σ_j V_j ∇_iW_ij; δr = −coef T,
-    none below Γ = SPLASH, only its part along the surface below Γ = SURFACE, at most cap
-    long."""
-    if gamma < SPLASH:
+    sum T = Σ_j V_j [1 + R (W_ij/W(dx))^n] ∇_iW_ij, ∇Γ = Σ_j V_j ∇_iW_ij and the distance
+    to its nearest neighbour ``near`` (in dx); δr = −coef · crowding(near) · T, none below
+    Γ = SPLASH, only its part along the surface below Γ = SURFACE, at most cap long."""
+    g = crowding(near)
+    if gamma < SPLASH or g == 0.0:
         return 0.0, 0.0
-    ox = -coef * tx
-    oz = -coef * tz
+    ox = -coef * g * tx
+    oz = -coef * g * tz
     if gamma < SURFACE:
         norm = math.sqrt(nx * nx + nz * nz)
         if norm > 0.0:

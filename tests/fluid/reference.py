@@ -208,8 +208,9 @@ def flux_gate(x, z, u, w, rho, m, kind, h, c0, kern):
 def shift(x, z, rho, m, kind, h, dx, coef, kern):
     """Particle shifting's shift (sx, sz) of each fluid particle (0 for the others), over all
     particles j within 2h: δr_i = −coef Σ_j V_j [1 + R (W_ij/W(dx))^n] ∇_iW_ij with
-    Γ_i = Σ_j V_j W_ij (self included); none below Γ = 0.6; below Γ = 0.99 only the part
-    normal to −∇Γ, ∇Γ = Σ_j V_j ∇_iW_ij; at most 0.1 dx long."""
+    Γ_i = Σ_j V_j W_ij (self included), times 1 where the nearest neighbour is closer than
+    0.85 dx, 0 beyond 0.95 dx and linear between; none below Γ = 0.6; below Γ = 0.99 only
+    the part normal to −∇Γ, ∇Γ = Σ_j V_j ∇_iW_ij; at most 0.1 dx long."""
     sx, sz = np.zeros(x.size), np.zeros(x.size)
     w_dx = kern(np.array(dx), h)[0]
     for i in np.flatnonzero(kind == 0):
@@ -222,7 +223,8 @@ def shift(x, z, rho, m, kind, h, dx, coef, kern):
         gamma = m[i] / rho[i] * kern(np.array(0.0), h)[0] + (v * w).sum()
         if gamma < 0.6:
             continue
-        d = -coef * (v * (1 + 0.2 * (w / w_dx) ** 4) * grad).sum(axis=1)
+        crowding = np.clip((0.95 - r[near].min() / dx) / 0.1, 0.0, 1.0)
+        d = -coef * crowding * (v * (1 + 0.2 * (w / w_dx) ** 4) * grad).sum(axis=1)
         if gamma < 0.99:
             e = -(v * grad).sum(axis=1)
             e /= np.hypot(*e)

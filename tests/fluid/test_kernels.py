@@ -260,8 +260,11 @@ def test_shift_matches_reference(kernel):
     """Particle shifting's shift (fluid/shifting.py) as the rates kernel gathers it and its
     O(N²) twin gives it, to round-off, on a random patch with splashes (no shift),
     near-surface particles (the shift along the surface only), interior ones, and shifts
-    both under and at the 0.1 dx cap."""
-    x, z, u, w, rho, m, kind, dx = _layout(5, rows=2)
+    both under and at the 0.1 dx cap, with nearest neighbours closer than 0.85 dx (the
+    shift in full), between 0.85 and 0.95 dx (in part) and farther (none)."""
+    x, z, u, w, rho, m, kind, dx = _layout(8, rows=2)
+    near = np.sort(np.hypot(x[:, None] - x, z[:, None] - z), axis=1)[kind == 0, 1] / dx
+    assert [((near > lo) & (near < hi)).sum() >= 2 for lo, hi in ((0, 0.85), (0.85, 0.95), (0.95, 2))] == [True] * 3
     coef = 4e-5
     zero = np.zeros(x.size)
     _, sx, sz = _riemann_pass(x, z, zero, zero, rho, m, kind, 2.0 * dx, 20.0, kernel, dx, coef)
