@@ -109,7 +109,7 @@ def test_standing_wave_on_two_and_a_half_wavelengths(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="an irregular sea loses more than a regular wave at this spacing: measured "
-                   "at dx = 0.01 m Hm0 0.917 of the target one wavelength out and 0.82 of the energy at 1.1-1.25 fp "
+                   "at dx = 0.01 m Hm0 0.941 of the target one wavelength out and 0.84 of the energy at 1.1-1.25 fp "
                    "(docs/validation/wave_flume.md)")
 def test_a_jonswap_sea_one_wavelength_from_the_paddle(tmp_path):
     """A JONSWAP sea (Hm0 = 0.04 m, Tp = 1.0 s, γ = 3.3, in d = 0.2 m) from the absorbing
