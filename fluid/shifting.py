@@ -8,16 +8,15 @@ breaking waves (docs/stability.md). The δ+-SPH form of Sun, Colagrossi, Marrone
 
 Ma = max|u| / c0, R = 0.2, n = 4 (the tensile term that keeps pairs apart), the sum
 over fluid and boundary neighbours (boundaries repel) and C_s the scene's
-``fluid.shifting`` (1 is Sun et al.'s value, 0 switches it off). g_i is 1
-where the particle's nearest neighbour of any kind is closer than 0.85 dx, 0 beyond
-0.95 dx and linear between. Shifted everywhere, as Sun et al. shift, a travelling wave's
-particles get small shifts from the lattice's ordinary unevenness, and these act as a
-viscosity that damps the wave (an irregular sea lost 5 % more of its height over one peak
+``fluid.shifting`` (1 is Sun et al.'s value, 0 switches it off). g_i is 1 where the
+particle's nearest neighbour of any kind is closer than 0.85 dx, 0 beyond 0.95 dx and
+linear between. Shifted everywhere, as Sun et al. shift, a travelling wave's particles
+get small shifts from the lattice's ordinary unevenness, and these act as a viscosity
+that damps the wave (an irregular sea lost 5 % more of its height over one peak
 wavelength: docs/validation/wave_flume.md); gated, the shift works only where particles
 crowd and pair, and keeps breaking waves' particles as evenly spread as the shift in full
-did. Near the free surface
-the concentration gradient is the surface's own: there the shift keeps only its part
-along the surface. A particle counts as near the surface when its kernel sum
+did. Near the free surface the concentration gradient is the surface's own: there the
+shift keeps only its part along the surface. A particle counts as near the surface when its kernel sum
 Γ_i = Σ_j V_j W_ij (self included) is below 0.99, the whole layer whose kernel the
 surface cuts (a thinner layer, Γ_i < 0.9, would shift the rows beneath in full and lift
 them into the surface layer: docs/validation/stability.md), and is not shifted at all
