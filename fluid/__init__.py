@@ -3,7 +3,8 @@
 numba kernels live in this package and only here. Compiled kernels are cached on
 disk (``cache=True``) in a folder keyed by a hash of this package's sources, so a
 changed source never meets a stale cache (numba only checks the timestamp of the
-file that holds a jitted function, not of the files it inlines from).
+file that holds a jitted function, not of the files it inlines from). A NUMBA_CACHE_DIR
+set in the environment is used as it is, unkeyed: whoever sets it clears it after an edit.
 """
 import hashlib
 import os

@@ -5,25 +5,14 @@ A template is a plain Python function whose body calls parts by global name
 the chosen jitted functions and a qualified name that spells the choice, then jits
 it. numba inlines the parts, so the compiled loop carries no option branches, and
 the distinct names let each variant be cached on disk on its own.
-
-numba's disk cache keys a function on its own file's time stamp, not on the files of the
-parts it inlines (their module constants included), so a kernel cached before an edit to
-fluid/shifting.py would still run the old shift. The names therefore also carry a digest
-of the package's sources, ``DIGEST``: after an edit to any of them the kernels compile
-afresh.
 """
-import hashlib
 import types
-from pathlib import Path
 
 from numba import njit
 
-DIGEST = hashlib.sha1(b"".join(p.read_bytes() for p in sorted(Path(__file__).parent.glob("*.py")))).hexdigest()[:10]
-
 
 def specialise(template, tag: str, parallel: bool = True, **parts):
-    """Return ``template`` jitted with ``parts`` bound as its globals (cached under ``tag``
-    and the sources' ``DIGEST``)."""
+    """Return ``template`` jitted with ``parts`` bound as its globals (cached under ``tag``)."""
     missing = [name for name in parts if name not in template.__code__.co_names]
     if missing:
         raise TypeError(f"{template.__name__} has no part named {missing}")
@@ -31,6 +20,6 @@ def specialise(template, tag: str, parallel: bool = True, **parts):
     bound.update(parts)
     fn = types.FunctionType(template.__code__, bound, template.__name__, template.__defaults__,
                             template.__closure__)
-    fn.__qualname__ = f"{template.__qualname__}__{tag}__{DIGEST}"
+    fn.__qualname__ = f"{template.__qualname__}__{tag}"
     fn.__doc__ = template.__doc__
     return njit(cache=True, parallel=parallel)(fn)

@@ -9,7 +9,6 @@ from coupling.scene import load_scene
 from fluid import rates, viscosity
 from fluid.neighbours import NeighbourSearch
 from fluid.particles import FLUID
-from fluid.specialise import DIGEST
 
 from . import reference
 
@@ -127,9 +126,8 @@ MIDDLE = ("", "_gather_no_continuity")   # the dam break shifts: the middle pass
 
 
 def kernels(sim):
-    """The names of the rates kernels the run's solver was built with (less the sources'
-    digest they all end in)."""
-    return {k.py_func.__qualname__.removesuffix("__" + DIGEST) for k in (sim.fluid._rates, sim.fluid._rates_middle)}
+    """The names of the rates kernels the run's solver was built with."""
+    return {k.py_func.__qualname__ for k in (sim.fluid._rates, sim.fluid._rates_middle)}
 
 
 def test_a_run_without_viscosity_or_turbulence_computes_neither():
