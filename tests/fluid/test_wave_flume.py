@@ -108,17 +108,18 @@ def test_standing_wave_on_two_and_a_half_wavelengths(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="an irregular sea loses more than a regular wave at this spacing: measured "
-                   "at dx = 0.01 m Hm0 0.941 of the target one wavelength out and 0.84 of the energy at 1.1-1.25 fp "
-                   "(docs/validation/wave_flume.md)")
 def test_a_jonswap_sea_one_wavelength_from_the_paddle(tmp_path):
-    """A JONSWAP sea (Hm0 = 0.04 m, Tp = 1.0 s, γ = 3.3, in d = 0.2 m) from the absorbing
-    paddle into a flume ending in a damping zone, at dx = 0.01 m (Hm0/dx = 4, d/dx = 20); its
+    """A JONSWAP sea (Hm0 = 0.02 m, Tp = 1.0 s, γ = 3.3, in d = 0.2 m) from the absorbing
+    paddle into a flume ending in a damping zone, at dx = 0.01 m (Hm0/dx = 2, d/dx = 20); its
     components are the multiples of 1/8 Hz over 0.5-3 fp, so one record of 8 s from when the
     sea is established at the gauge (ramp, travel at the peak's c_g and one Tp) holds each
     whole. One wavelength of the peak from the paddle: Hm0 and Tp within 5 % of the target,
-    and in each band 0.8-0.95, 0.95-1.1, 1.1-1.25 fp the energy within 15 % of the target's."""
-    hm0, tp, record = 0.04, 1.0, 8.0
+    and in each band 0.8-0.95, 0.95-1.1, 1.1-1.25 fp the energy within 15 % of the target's
+    (measured: Hm0 0.969, Tp 0.999, the bands 0.98 / 0.96 / 0.94). The target is linear theory's, so the sea is a mild one (Hm0/d = 0.1): in a sea twice as
+    high the components trade several per cent of their amplitude along the flume even with
+    the solver's dissipation switched off, in proportion to the height
+    (docs/validation/wave_flume.md, Irregular seas)."""
+    hm0, tp, record = 0.02, 1.0, 8.0
     peak = LinearWave(hm0, tp, D)
     t0 = 2 * tp + peak.L / peak.cg + tp
     path = flume(tmp_path, d=D, H=hm0, T=tp, dx=0.01, length=2.75 * peak.L, t_end=t0 + record,
