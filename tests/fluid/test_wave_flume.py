@@ -115,10 +115,11 @@ def test_a_jonswap_sea_one_wavelength_from_the_paddle(tmp_path):
     sea is established at the gauge (ramp, travel at the peak's c_g and one Tp) holds each
     whole. One wavelength of the peak from the paddle: Hm0 and Tp within 5 % of the target,
     and in each band 0.8-0.95, 0.95-1.1, 1.1-1.25 fp the energy within 15 % of the target's
-    (measured: Hm0 0.969, Tp 0.999, the bands 0.98 / 0.96 / 0.94). The target is linear theory's, so the sea is a mild one (Hm0/d = 0.1): in a sea twice as
-    high the components trade several per cent of their amplitude along the flume even with
-    the solver's dissipation switched off, in proportion to the height
-    (docs/validation/wave_flume.md, Irregular seas)."""
+    (measured: Hm0 0.969, Tp 0.999, the bands 0.98 / 0.96 / 0.94). The target is linear
+    theory's, so the sea is a mild one (Hm0/d = 0.1): in a sea twice as high the components
+    trade several per cent of their amplitude along the flume even with the solver's
+    dissipation switched off, in proportion to the height (docs/validation/wave_flume.md,
+    Where a steep sea's height goes)."""
     hm0, tp, record = 0.02, 1.0, 8.0
     peak = LinearWave(hm0, tp, D)
     t0 = 2 * tp + peak.L / peak.cg + tp
