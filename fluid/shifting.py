@@ -16,13 +16,13 @@ that damps the wave (an irregular sea lost 5 % more of its height over one peak
 wavelength: docs/validation/wave_flume.md); gated, the shift works only where particles
 crowd and pair, and keeps breaking waves' particles as evenly spread as the shift in full
 did. Near the free surface the concentration gradient is the surface's own: there the
-shift keeps only its part along the surface. A particle counts as near the surface when its kernel sum
-Γ_i = Σ_j V_j W_ij (self included) is below 0.99, the whole layer whose kernel the
-surface cuts (a thinner layer, Γ_i < 0.9, would shift the rows beneath in full and lift
-them into the surface layer: docs/validation/stability.md), and is not shifted at all
-below 0.6 (a splash or the surface row itself); the surface normal is −∇Γ/|∇Γ|. A shift
-is never longer than 0.1 dx. Each particle's density changes by the volume the shifts
-give it, the continuity equation over the displacement,
+shift keeps only its part along the surface. A particle counts as near the surface when
+its kernel sum Γ_i = Σ_j V_j W_ij (self included) is below 0.99, the whole layer whose
+kernel the surface cuts (a thinner layer, Γ_i < 0.9, would shift the rows beneath in
+full and lift them into the surface layer: docs/validation/stability.md), and is not
+shifted at all below 0.6 (a splash or the surface row itself); the surface normal is
+−∇Γ/|∇Γ|. A shift is never longer than 0.1 dx. Each particle's density changes by the
+volume the shifts give it, the continuity equation over the displacement,
 Δρ_i = ρ_i Σ_j V_j (δr_i − δr_j)·∇_iW_ij, so the water's volume holds; density and
 velocity are not re-interpolated to the new position (the shifts are small and that
 first-order correction is left out, as in Sun et al.).
