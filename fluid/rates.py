@@ -221,6 +221,11 @@ AX, AZ, BX, BZ, CX, CZ, SXX, SXZ, SZX, SZZ, LXX, LXZ, LZZ, VX, VZ, DIV = range(1
 GAM, GNX, GNZ, TX, TZ, NEAR = range(16, 22)
 SUMS, SHIFT_SUMS = 16, 22
 
+# The arrays the rates kernel takes where it has nothing to read or write: the shift (sx, sz)
+# when the pass gathers none, and the SPS stress τ/ρ (xx, xz, zz) when there is no SPS model.
+NO_SHIFT = (np.zeros(0), np.zeros(0))
+NO_TAU = (np.zeros(0), np.zeros(0), np.zeros(0))
+
 
 def scratch(n, acc=None, shifting=False):
     """The rates kernel's scratch for n particles and the present number of numba threads,

@@ -77,7 +77,6 @@ class FluidSolver:
         self.phi, self._phi_next = np.ones(n), np.ones(n)
         self.abx, self.abz = np.zeros(n), np.zeros(n)
         self._acc = None                      # the rates kernel's scratch (rates.scratch)
-        self._no_shift = (np.zeros(0), np.zeros(0))
         self.saved = [np.empty(n) for _ in range(2)]
         self.codes = np.zeros(n, np.int8)
         self.t, self.steps, self.dt, self._moved_at = 0.0, 0, 0.0, 0.0
@@ -243,7 +242,7 @@ class FluidSolver:
         if self._sps is not None:
             self._sps(P.x, P.z, P.u, P.w, P.rho, P.m, P.kind, s.nbr, s.nn, self.h, self.dx, self.period, *self.tau)
         self._acc = rates.scratch(P.n, self._acc, sh is not None)
-        kernel, (sx, sz) = ((self._rates, self._no_shift) if shift_coef is None else
+        kernel, (sx, sz) = ((self._rates, rates.NO_SHIFT) if shift_coef is None else
                             (self._rates_middle, (sh.sx, sh.sz)))
         kernel(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, self.phi, self._phi_next, P.kind, s.nbr, s.nn,
                self.prm, self.tau, *self._ghost(), self.drho, self.ax, self.az, self.abx, self.abz, self._acc, sx, sz,

@@ -9,9 +9,6 @@ from fluid.shifting import build_shift_density
 
 from . import reference
 
-NO_SHIFT = (np.zeros(0), np.zeros(0))      # the rates kernel's shift arrays when it gathers none
-NO_TAU = tuple(np.zeros(0) for _ in range(3))      # its SPS stress when there is none
-
 
 @pytest.mark.parametrize("kernel", [cubic_spline, wendland_c2])
 def test_kernel_integrates_to_one_and_its_gradient_is_dW_dr(kernel):
@@ -171,7 +168,7 @@ def test_rates_kernel_matches_reference(scheme, beta_min, correction, kernel, wa
     gate_next = np.full(x.size, -1.0)
     rates.build_rates(scheme, correction, kernel, nu > 0, sps, wall_continuity=not extrapolated)(
         x, z, u, w, rho, p, m, nx, nz, gate, gate_next, kind, s.nbr, s.nn, prm, tau, ug, wg, drho, ax, az, abx,
-        abz, rates.scratch(x.size), *NO_SHIFT, 0.0)
+        abz, rates.scratch(x.size), *rates.NO_SHIFT, 0.0)
     ref = reference.rates(x, z, u, w, rho, p, m, kind, h, c0, rho0, g, alpha, delta, beta_min, scheme,
                           correction == "cspm", kern, normals, nu, tau_ref, (ug, wg), gate)
     if extrapolated:                   # a wall's density comes from its pressure: no continuity for it
@@ -202,9 +199,9 @@ def _riemann_pass(x, z, u, w, rho, m, kind, h, c0, kernel, dx=0.0, coef=None):
     out = [np.zeros(x.size) for _ in range(5)]
     gather = coef is not None
     out[0][:] = np.nan                        # drho
-    shift = (np.zeros(x.size), np.zeros(x.size)) if gather else NO_SHIFT
+    shift = (np.zeros(x.size), np.zeros(x.size)) if gather else rates.NO_SHIFT
     rates.build_rates("riemann", "none", kernel, gather=gather, continuity=not gather)(
-        x, z, u, w, rho, p, m, zero, zero, np.ones(x.size), phi, kind, s.nbr, s.nn, prm, NO_TAU, u, w, *out,
+        x, z, u, w, rho, p, m, zero, zero, np.ones(x.size), phi, kind, s.nbr, s.nn, prm, rates.NO_TAU, u, w, *out,
         rates.scratch(x.size, shifting=gather), *shift, coef if gather else 0.0)
     assert np.isnan(out[0]).all() == gather
     return (phi,) + shift

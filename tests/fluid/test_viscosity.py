@@ -102,8 +102,6 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
     c = solver.config
     without = rates.build_rates(c.scheme, c.correction, c.kernel)
     P, s = solver.particles, solver.search
-    none = tuple(np.zeros(0) for _ in range(3))
-    no_shift = (np.zeros(0), np.zeros(0))         # the kernel gathers no shift
     times, power = np.arange(0.05, 1.0 + 1e-9, 0.05), []
     for t in times:
         while sim.t < t * (1 - 1e-12):
@@ -112,7 +110,7 @@ def test_the_sps_stress_takes_mechanical_energy_out_of_a_dam_break():
         ax, az = solver.ax.copy(), solver.az.copy()
         drho, bx, bz, cx, cz = (np.zeros(P.n) for _ in range(5))
         without(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.nx, P.nz, solver.phi, solver.phi.copy(), P.kind, s.nbr, s.nn,
-                solver.prm, none, *solver._ghost(), drho, bx, bz, cx, cz, rates.scratch(P.n), *no_shift, 0.0)
+                solver.prm, rates.NO_TAU, *solver._ghost(), drho, bx, bz, cx, cz, rates.scratch(P.n), *rates.NO_SHIFT, 0.0)
         f = P.kind == FLUID
         power.append(float((P.m[f] * ((ax - bx)[f] * P.u[f] + (az - bz)[f] * P.w[f])).sum()))
     work = np.trapezoid(power, times)
