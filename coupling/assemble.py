@@ -1,9 +1,10 @@
 """Scene → simulation: the checks that need geometry, then the parts the scene asks for."""
 import math
+import warnings
 from collections import namedtuple
 
 from . import placement
-from .scene import SceneError, design_wave
+from .scene import SceneError, SceneWarning, design_wave
 
 Block = namedtuple("Block", "name shape density pose velocity fixed release where")
 
@@ -62,7 +63,21 @@ def _blocks(scene, path, walls):
                 raise SceneError(f"{where}: overlaps [[fluid.block]] #{m + 1} over x {x0:g}..{x1:g} m, z {z0:g}..{z1:g} m "
                                  "(water particles would sit on each other): let the blocks meet, not overlap")
         blocks.append(WaterBox(b["x0"], b["x1"], b["z0"], b["z1"]))
+        _check_depth(blocks[-1], f["dx"], where)
     return blocks
+
+
+def _check_depth(block, dx, where):
+    """Warn where a block's depth is not a whole number of spacings: its water is laid in
+    whole rows, so its surface stands below z1 (WaterBox.surface), and a wave made for
+    the depth z1 − z0 runs in shallower water than its theory."""
+    surface = block.surface(dx)
+    if block.z1 - surface > 1e-6 * dx:
+        depth = block.z1 - block.z0
+        warnings.warn(f"{where}: {depth:g} m of depth is {depth / dx:.4g} spacings at dx = {dx:g} m; the water is "
+                      f"laid in {round((surface - block.z0) / dx)} rows, so its surface stands at z = {surface:.6g} m, "
+                      f"{1e3 * (block.z1 - surface):.3g} mm below z1 = {block.z1:g} m: take a dx that divides the depth",
+                      SceneWarning, stacklevel=2)
 
 
 def build_fluid(scene, path="<scene>", moving=(), bodies=()):

@@ -11,11 +11,12 @@ import math
 import os
 import re
 import sys
+import warnings
 from pathlib import Path
 
 from . import checkpoint
 from .plot import FIELDS
-from .scene import SceneError, load_scene
+from .scene import SceneError, SceneWarning, load_scene
 
 UNITS = {"s": 1.0, "min": 60.0, "h": 3600.0}
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
@@ -138,6 +139,20 @@ def bench(target, options) -> int:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    with warnings.catch_warnings():
+        shown = warnings.showwarning
+
+        def show(message, category, *rest, **kw):
+            if issubclass(category, SceneWarning):
+                print(f"sphdem: warning: {message}", file=sys.stderr)
+            else:
+                shown(message, category, *rest, **kw)
+
+        warnings.showwarning = show
+        return _command(args)
+
+
+def _command(args) -> int:
     if args.command == "bench":
         return bench(args.target, args.options)
     try:

@@ -15,6 +15,10 @@ class SceneError(ValueError):
     """A scene that cannot be run; the message says what is wrong and where."""
 
 
+class SceneWarning(UserWarning):
+    """A scene that runs, but not quite as written; the message says where and what to change."""
+
+
 def design_wave(wm) -> tuple:
     """(H, T) of a resolved [wavemaker]: a regular wave's H and T, or a sea's Hm0 and Tp."""
     if wm.get("spectrum", "regular") == "regular":

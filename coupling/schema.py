@@ -83,7 +83,9 @@ SCHEMA = {
         "rho_min": Key(float, 0.7, "ρ0", "lowest sane density; below it the run stops (exit 3)", positive=True),
         "rho_max": Key(float, 1.3, "ρ0", "highest sane density; above it the run stops (exit 3)", positive=True),
     }),
-    "fluid.block": Section(doc="A rectangle of water at rest (hydrostatic), free surface at z1.",
+    "fluid.block": Section(doc="A rectangle of water at rest (hydrostatic), free surface at z1. The water "
+                           "is laid in whole rows of dx: where z1 − z0 is not a whole number of spacings "
+                           "its surface stands lower, and the run says so in a warning.",
                            array=True, keys={
         "x0": Key(float, REQUIRED, "m", "left edge"),
         "x1": Key(float, REQUIRED, "m", "right edge"),

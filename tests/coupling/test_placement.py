@@ -1,12 +1,16 @@
 """Where a scene puts things (coupling/placement.py): a block inside a solid or outside the
 walls, a pressure probe inside a solid or a block, a damping zone over no water, a paddle
 whose stroke runs into the wall behind it, a spacing too fine for the machine's memory:
-each refused with exit 2 and a message before anything is built or stepped."""
+each refused with exit 2 and a message before anything is built or stepped. Water whose depth
+is not a whole number of spacings is run, with a warning of where its surface stands."""
 import textwrap
 
 import pytest
 
 from coupling.cli import main
+from coupling.runner import Simulation
+from coupling.scene import SceneWarning, load_scene
+from fluid.particles import FLUID
 from fluid.wavemaker import LinearWave
 
 HALF_STROKE = LinearWave(0.03, 1.0, 0.2).stroke / 2          # the scene's wave: Biesel's S/2
@@ -108,3 +112,17 @@ def test_a_pressure_probe_on_a_face_is_accepted(tmp_path):
     """On the step's top face and on the block's side: where a pressure cell sits."""
     assert run(tmp_path, ("x = 0.3\nz = -0.1", "x = 1.0\nz = -0.05"))[0] == 0
     assert run(tmp_path, ("x = 0.3\nz = -0.1", "x = 0.45\nz = -0.01"))[0] == 0
+
+
+def test_a_depth_off_the_spacing_is_warned_of_with_where_the_surface_stands(tmp_path, capsys):
+    """0.2 m of water at dx = 0.016 m is 12.5 spacings: laid in 12 whole rows, its surface
+    stands at z = -0.2 + 12 × 0.016 = -0.008 m, the top row's centres dx/2 under it."""
+    assert run(tmp_path)[0] == 0 and "warning" not in capsys.readouterr().err      # 10 rows at dx = 0.02 m
+    code = run(tmp_path, ("dx = 0.02", "dx = 0.016"))[0]
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert ("sphdem: warning: " in err and "[[fluid.block]] #1: 0.2 m of depth is 12.5 spacings at dx = 0.016 m"
+            in err and "laid in 12 rows, so its surface stands at z = -0.008 m, 8 mm below z1 = 0 m" in err), err
+    with pytest.warns(SceneWarning, match="surface stands at z = -0.008 m"):
+        laid = Simulation(load_scene(tmp_path / "scene.toml", []), "scene.toml").fluid.particles   # not yet settled
+    assert laid.z[laid.kind == FLUID].max() == pytest.approx(-0.008 - 0.016 / 2, abs=1e-6)
