@@ -1,0 +1,159 @@
+"""The storm case's sea without its breakwater: the JONSWAP sea of cases/breakwater_irregular.toml
+(Hm0 = 0.14 m, Tp = 1.2 s, depth 0.4 m), and the same sea at half the height, made in a flume with
+a damping zone over its last peak wavelength and no structure, with gauges every 0.5 m out to the
+toe array of the case (x = 6.19 m from the paddle's rest face at 0; the case's paddle stands 0.5 m
+further from its toe). The sea repeats after 10 s (its components are the multiples of 0.1 Hz), so
+one 10 s record at each gauge, once the ramp and the components up to 1.5 fp have arrived, holds
+each component whole: its amplitude is the record's Fourier coefficient at its frequency. From
+them: Hm0 = 4 √(Σ|A_i|²/2) and, over the target's, the energy in the bands below 0.8 fp,
+0.8-1.25 fp, 1.25-1.5 fp and above (the components above 1.5 fp, 13.5 % of the target's m0,
+travel slower than the record waits for: at the far gauges they are in it only in part, and
+that column reads low there). Writes docs/validation/storm_sea.md (its text from the
+"## Reading" heading on is hand-written and kept) and storm_sea.png.
+
+    python benchmarks/storm_sea.py                        # dx = 0.02 m, both heights, gauges to 6 m
+    python benchmarks/storm_sea.py --dx 0.01 --to 3 --hm0 0.14 --threads 1
+    python benchmarks/storm_sea.py --report A.h5 B.h5     # the page from runs made before
+"""
+import argparse
+import datetime
+import os
+import platform
+import sys
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from machine import cpu_model  # noqa: E402
+from results_file import write_keeping_reading  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from coupling.assemble import sea_of  # noqa: E402
+from coupling.flume import flume  # noqa: E402
+from coupling.runner import run  # noqa: E402
+from coupling.scene import load_scene  # noqa: E402
+from coupling.waves import read_gauges  # noqa: E402
+from fluid.wavemaker import LinearWave  # noqa: E402
+
+OUT = ROOT / "docs" / "validation"
+D, TP, HM0, RECORD, TOE = 0.4, 1.2, 0.14, 10.0, 6.19
+BANDS = (("< 0.8 fp", 0.0, 0.8), ("0.8-1.25 fp", 0.8, 1.25), ("1.25-1.5 fp", 1.25, 1.5), ("> 1.5 fp", 1.5, 99.0))
+
+
+def window_start(x, g=9.81):
+    """When the record at x starts: after the paddle's ramp (two peak periods) and the travel
+    of the component at 1.5 fp, the slowest one the record waits for."""
+    return 2 * TP + x / LinearWave(0.01, TP / 1.5, D, g).cg
+
+
+def make_run(folder, dx, hm0, to, absorption=True):
+    """Run the flume at spacing dx with gauges every 0.5 m to ``to`` (and at the toe when it
+    reaches it), the paddle absorbing or not; returns the output file and its wall time in s."""
+    gauges = {f"x{int(round(1e3 * x)):04d}": float(x) for x in np.arange(0.5, to + 1e-9, 0.5)}
+    if to >= TOE:
+        gauges[f"x{int(round(1e3 * TOE)):04d}"] = TOE
+    length = max(gauges.values()) + 0.1 + LinearWave(hm0, TP, D).L      # the gauges, then one Lp of damping
+    path = flume(folder, d=D, H=hm0, T=TP, dx=dx, length=round(length, 2), t_end=window_start(to + 0.2) + RECORD,
+                 gauges=gauges, end="sponge", spectrum="jonswap", wavemaker_extra=f"duration = {RECORD:g}",
+                 absorption=absorption, name=f"storm_sea_dx{dx:g}_hm0{hm0:g}" + ("" if absorption else "_noabs"))
+    out = path.with_suffix(".h5")
+    t = time.perf_counter()
+    assert run(load_scene(path), out, str(path), progress=False, checkpoint_every=0) == 0
+    return out, time.perf_counter() - t
+
+
+def measure(h5):
+    """The run's spacing, target Hm0, flume length and, per gauge (x, Hm0, Hm0 over the
+    components', energy over the target's per band)."""
+    with h5py.File(h5) as f:
+        scene = tomllib.loads(f.attrs["scene"])
+    wm, g = scene["wavemaker"], scene["run"]["gravity"]
+    sea = sea_of(wm, scene["run"]["t_end"], g)
+    fp = 1.0 / wm["Tp"]
+    rows = []
+    for name, (t, eta) in sorted(read_gauges(h5).items(), key=lambda kv: kv[0]):
+        x = next(p["x"] for p in scene["probe"] if p["name"] == name)
+        t0 = window_start(x, g)
+        m = (t >= t0 - 1e-9) & (t < t0 + RECORD - 1e-9)
+        e = eta[m] - eta[m].mean()
+        A = np.array([2 * np.mean(e * np.exp(-2j * np.pi * fi * t[m])) for fi in sea.f])
+        bands = [np.sum(abs(A[b]) ** 2) / np.sum(sea.a[b] ** 2) if b.any() else np.nan
+                 for b in ((sea.f >= lo * fp - 1e-9) & (sea.f < hi * fp - 1e-9) for _, lo, hi in BANDS)]
+        rows.append((x, 4 * np.sqrt(np.sum(abs(A) ** 2) / 2), np.sqrt(np.sum(abs(A) ** 2) / np.sum(sea.a ** 2)), bands))
+    length = max(w["x1"] for w in scene["wall"] if w["kind"] == "tank")
+    return dict(dx=scene["fluid"]["dx"], hm0=wm["Hm0"], absorption=wm["absorption"], length=length,
+                components=sea.f.size, rows=rows)
+
+
+def report(runs, threads, walls=None):
+    """Write docs/validation/storm_sea.md and storm_sea.png from the outputs ``runs``."""
+    results = [measure(h5) for h5 in runs]
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for r in results:
+        x = [row[0] for row in r["rows"]]
+        ax.plot(x, [row[2] for row in r["rows"]], "o-" if r["absorption"] else "s--", ms=3,
+                label=f"Hm0 = {r['hm0']:g} m, dx = {r['dx']:g} m" + ("" if r["absorption"] else ", no absorption"))
+    ax.axvline(TOE, color="0.6", lw=0.8)
+    ax.text(TOE, 0.62, " toe", color="0.4", fontsize=8)
+    ax.set_ylim(0.6, 1.05)
+    ax.set_xlabel("distance from the paddle (m)")
+    ax.set_ylabel("Hm0 / target's components")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(OUT / "storm_sea.png", dpi=90)
+    plt.close(fig)
+    lines = ["# The storm case's sea in an empty flume", "",
+             f"`benchmarks/storm_sea.py`, {datetime.date.today()} on {platform.node()}: {cpu_model()}, "
+             f"{os.cpu_count()} cores, {threads or 'unrecorded'} numba thread(s), Python {platform.python_version()}. "
+             f"JONSWAP, Tp = {TP:g} s, depth {D:g} m, components every 0.1 Hz over 0.5-3 fp; the flume and the "
+             "measures: the module docstring. Energy per band over the target's; Hm0 over the components' "
+             "(whose own Hm0 is 0.5 % under the target's: the band holds 99 % of m0).", "",
+             "![Hm0 along the flume](storm_sea.png)", ""]
+    for n, r in enumerate(results):
+        wall = f", {walls[n] / 60:.1f} min of wall time" if walls else ""
+        lines += [f"## Hm0 = {r['hm0']:g} m (Hm0/d = {r['hm0'] / D:.3g}), dx = {r['dx']:g} m"
+                  + ("" if r["absorption"] else ", the paddle not absorbing"), "",
+                  f"Flume {r['length']:g} m long, {r['components']} components{wall}.", "",
+                  "| x (m) | Hm0 (m) | Hm0 / components' | " + " | ".join(b[0] for b in BANDS) + " |",
+                  "|---|---|---|" + "---|" * len(BANDS)]
+        for x, hm, ratio, bands in r["rows"]:
+            lines.append(f"| {x:.2f} | {hm:.4f} | {ratio:.3f} | " + " | ".join(f"{b:.2f}" for b in bands) + " |")
+        lines.append("")
+    write_keeping_reading(OUT / "storm_sea.md", "\n".join(lines))
+    print("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dx", type=float, default=0.02, help="spacing (m), default 0.02")
+    ap.add_argument("--hm0", type=float, action="append", help=f"Hm0 (m); default {HM0:g} and {HM0 / 2:g}")
+    ap.add_argument("--to", type=float, default=TOE, help=f"the farthest gauge (m), default the toe's {TOE:g}")
+    ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); with --report, "
+                    "what the runs used")
+    ap.add_argument("--no-absorption", action="store_true", help="the paddle does not absorb")
+    ap.add_argument("--report", nargs="+", metavar="OUT.h5", help="write the page from runs made before")
+    ap.add_argument("--folder", help="where the runs are written (default: a temporary folder)")
+    args = ap.parse_args()
+    if args.report:
+        return report(args.report, args.threads or None)
+    if args.threads:
+        import numba
+
+        numba.set_num_threads(args.threads)
+    folder = Path(args.folder or tempfile.mkdtemp(prefix="storm_sea_"))
+    made = [make_run(folder, args.dx, hm0, args.to, not args.no_absorption) for hm0 in (args.hm0 or [HM0, HM0 / 2])]
+    report([h5 for h5, _ in made], args.threads or os.cpu_count(), [w for _, w in made])
+
+
+if __name__ == "__main__":
+    main()
