@@ -149,8 +149,8 @@ def test_a_sea_the_paddle_or_the_spacing_cannot_make_is_refused(tmp_path, extra,
 
 
 def test_the_irregular_breakwater_case_makes_its_sea():
-    """cases/breakwater_irregular.toml at dx = 0.024 m (its shortest component, 2.5 Hz, is then
-    10.4 dx long): the paddle carries the JONSWAP sea of the case, 834 components at the
+    """cases/breakwater_irregular.toml at dx = 0.02 m (its shortest component, 2.5 Hz, is then
+    12.5 dx long, and its 0.4 m of depth 20 rows): the paddle carries the JONSWAP sea of the case, 834 components at the
     multiples of 1/400 Hz over 0.5-3 fp, and after 20 steps its face is where the ramped
     sum of the components puts it."""
     from coupling.runner import Simulation
@@ -158,7 +158,7 @@ def test_the_irregular_breakwater_case_makes_its_sea():
     from fluid.wavemaker import ramp
 
     case = "cases/breakwater_irregular.toml"
-    sim = Simulation(load_scene(case, ["fluid.dx=0.024"]), case)
+    sim = Simulation(load_scene(case, ["fluid.dx=0.02"]), case)
     (piston,) = [m for m in sim.fluid.moving if hasattr(m, "sea")]          # the blocks move too
     sea = piston.sea
     assert sea.f.size == 834 and sea.f[0] == pytest.approx(167 / 400) and sea.f[-1] == pytest.approx(2.5)
