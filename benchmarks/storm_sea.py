@@ -41,6 +41,7 @@ from coupling.assemble import sea_of  # noqa: E402
 from coupling.flume import flume  # noqa: E402
 from coupling.runner import run  # noqa: E402
 from coupling.scene import load_scene  # noqa: E402
+from coupling.spectra import welch  # noqa: E402
 from coupling.waves import read_gauges  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
@@ -83,12 +84,12 @@ def measure(h5):
     for name, (t, eta) in sorted(read_gauges(h5).items(), key=lambda kv: kv[0]):
         x = next(p["x"] for p in scene["probe"] if p["name"] == name)
         t0 = window_start(x, g)
-        m = (t >= t0 - 1e-9) & (t < t0 + RECORD - 1e-9)
-        e = eta[m] - eta[m].mean()
-        A = np.array([2 * np.mean(e * np.exp(-2j * np.pi * fi * t[m])) for fi in sea.f])
-        bands = [np.sum(abs(A[b]) ** 2) / np.sum(sea.a[b] ** 2) if b.any() else np.nan
+        f, S = welch(t, eta, t0, t0 + RECORD, segments=1, window_name="boxcar")   # the record's periodogram
+        energy = np.interp(sea.f, f, S) * (f[1] - f[0])          # |A_i|²/2: the components sit on f's grid
+        target = sea.a ** 2 / 2
+        bands = [np.sum(energy[b]) / np.sum(target[b]) if b.any() else np.nan
                  for b in ((sea.f >= lo * fp - 1e-9) & (sea.f < hi * fp - 1e-9) for _, lo, hi in BANDS)]
-        rows.append((x, 4 * np.sqrt(np.sum(abs(A) ** 2) / 2), np.sqrt(np.sum(abs(A) ** 2) / np.sum(sea.a ** 2)), bands))
+        rows.append((x, 4 * np.sqrt(np.sum(energy)), np.sqrt(np.sum(energy) / np.sum(target)), bands))
     length = max(w["x1"] for w in scene["wall"] if w["kind"] == "tank")
     return dict(dx=scene["fluid"]["dx"], hm0=wm["Hm0"], absorption=wm["absorption"], length=length,
                 components=sea.f.size, rows=rows)
