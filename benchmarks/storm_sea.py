@@ -8,11 +8,14 @@ each component whole: its amplitude is the record's Fourier coefficient at its f
 them: Hm0 = 4 √(Σ|A_i|²/2) and, over the target's, the energy in the bands below 0.8 fp,
 0.8-1.25 fp, 1.25-1.5 fp and above (the components above 1.5 fp, 13.5 % of the target's m0,
 travel slower than the record waits for: at the far gauges they are in it only in part, and
-that column reads low there). Writes docs/validation/storm_sea.md (its text from the
+that column reads low there). Outside the band (below f_min, above f_max) the record's rms
+beside that of the sea's bound second-order waves at the gauge (fluid/second_order.py), which a
+paddle of order 2 makes and one of order 1 makes together with free waves. Writes docs/validation/storm_sea.md (its text from the
 "## Reading" heading on is hand-written and kept) and storm_sea.png.
 
     python benchmarks/storm_sea.py                        # dx = 0.02 m, both heights, gauges to 6 m
     python benchmarks/storm_sea.py --dx 0.01 --to 3 --hm0 0.14 --threads 1
+    python benchmarks/storm_sea.py --dx 0.02 --to 1.5 --hm0 0.14 --order 2 --threads 1
     python benchmarks/storm_sea.py --report A.h5 B.h5     # the page from runs made before
 """
 import argparse
@@ -43,6 +46,7 @@ from coupling.runner import run  # noqa: E402
 from coupling.scene import load_scene  # noqa: E402
 from coupling.spectra import welch  # noqa: E402
 from coupling.waves import read_gauges  # noqa: E402
+from fluid.second_order import SeaSecondOrder  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
 OUT = ROOT / "docs" / "validation"
@@ -56,16 +60,18 @@ def window_start(x, g=9.81):
     return 2 * TP + x / LinearWave(0.01, TP / 1.5, D, g).cg
 
 
-def make_run(folder, dx, hm0, to, absorption=True):
+def make_run(folder, dx, hm0, to, absorption=True, order=1):
     """Run the flume at spacing dx with gauges every 0.5 m to ``to`` (and at the toe when it
-    reaches it), the paddle absorbing or not; returns the output file and its wall time in s."""
+    reaches it), the paddle absorbing or not, to first or second order; returns the output
+    file and its wall time in s."""
     gauges = {f"x{int(round(1e3 * x)):04d}": float(x) for x in np.arange(0.5, to + 1e-9, 0.5)}
     if to >= TOE:
         gauges[f"x{int(round(1e3 * TOE)):04d}"] = TOE
     length = max(gauges.values()) + 0.1 + LinearWave(hm0, TP, D).L      # the gauges, then one Lp of damping
     path = flume(folder, d=D, H=hm0, T=TP, dx=dx, length=round(length, 2), t_end=window_start(to + 0.2) + RECORD,
-                 gauges=gauges, end="sponge", spectrum="jonswap", wavemaker_extra=f"duration = {RECORD:g}",
-                 absorption=absorption, name=f"storm_sea_dx{dx:g}_hm0{hm0:g}" + ("" if absorption else "_noabs"))
+                 gauges=gauges, end="sponge", spectrum="jonswap",
+                 wavemaker_extra=f"duration = {RECORD:g}\norder = {order}", absorption=absorption,
+                 name=f"storm_sea_dx{dx:g}_hm0{hm0:g}" + ("" if absorption else "_noabs") + ("_order2" if order == 2 else ""))
     out = path.with_suffix(".h5")
     t = time.perf_counter()
     assert run(load_scene(path), out, str(path), progress=False, checkpoint_every=0) == 0
@@ -79,6 +85,7 @@ def measure(h5):
         scene = tomllib.loads(f.attrs["scene"])
     wm, g = scene["wavemaker"], scene["run"]["gravity"]
     sea = sea_of(wm, scene["run"]["t_end"], g)
+    bound = SeaSecondOrder(sea, g)
     fp = 1.0 / wm["Tp"]
     rows = []
     for name, (t, eta) in sorted(read_gauges(h5).items(), key=lambda kv: kv[0]):
@@ -89,10 +96,27 @@ def measure(h5):
         target = sea.a ** 2 / 2
         bands = [np.sum(energy[b]) / np.sum(target[b]) if b.any() else np.nan
                  for b in ((sea.f >= lo * fp - 1e-9) & (sea.f < hi * fp - 1e-9) for _, lo, hi in BANDS)]
-        rows.append((x, 4 * np.sqrt(np.sum(energy)), np.sqrt(np.sum(energy) / np.sum(target)), bands))
+        times = t0 + np.arange(0.0, RECORD, 0.002)
+        fb, Sb = welch(times, np.array([bound.elevation(ti, x) for ti in times]), t0, t0 + RECORD, segments=1,
+                       window_name="boxcar")
+        outside = [(rms(f, S, lo, hi), rms(fb, Sb, lo, hi)) for lo, hi in ((0.0, sea.f_min), (sea.f_max, np.inf))]
+        rows.append((x, 4 * np.sqrt(np.sum(energy)), np.sqrt(np.sum(energy) / np.sum(target)), bands, outside))
     length = max(w["x1"] for w in scene["wall"] if w["kind"] == "tank")
-    return dict(dx=scene["fluid"]["dx"], hm0=wm["Hm0"], absorption=wm["absorption"], length=length,
-                components=sea.f.size, rows=rows)
+    return dict(dx=scene["fluid"]["dx"], hm0=wm["Hm0"], absorption=wm["absorption"], order=wm["order"],
+                length=length, components=sea.f.size, rows=rows)
+
+
+def rms(f, S, lo, hi):
+    """The rms (mm) of a periodogram's bins strictly between lo and hi Hz, the mean left out."""
+    inside = (f > max(lo, 0.0) + 1e-9) & (f < hi - 1e-9)
+    return 1e3 * np.sqrt(np.sum(S[inside]) * (f[1] - f[0]))
+
+
+def title(r):
+    """A run's heading: its height, spacing, and the paddle's absorption and order where not the defaults."""
+    return (f"Hm0 = {r['hm0']:g} m (Hm0/d = {r['hm0'] / D:.3g}), dx = {r['dx']:g} m"
+            + ("" if r["absorption"] else ", the paddle not absorbing")
+            + (", the paddle to second order" if r["order"] == 2 else ""))
 
 
 def report(runs, threads, walls=None):
@@ -101,8 +125,7 @@ def report(runs, threads, walls=None):
     fig, ax = plt.subplots(figsize=(7, 3.6))
     for r in results:
         x = [row[0] for row in r["rows"]]
-        ax.plot(x, [row[2] for row in r["rows"]], "o-" if r["absorption"] else "s--", ms=3,
-                label=f"Hm0 = {r['hm0']:g} m, dx = {r['dx']:g} m" + ("" if r["absorption"] else ", no absorption"))
+        ax.plot(x, [row[2] for row in r["rows"]], "o-" if r["absorption"] else "s--", ms=3, label=title(r))
     ax.axvline(TOE, color="0.6", lw=0.8)
     ax.text(TOE, 0.62, " toe", color="0.4", fontsize=8)
     ax.set_ylim(0.6, 1.05)
@@ -122,13 +145,14 @@ def report(runs, threads, walls=None):
              "![Hm0 along the flume](storm_sea.png)", ""]
     for n, r in enumerate(results):
         wall = f", {walls[n] / 60:.1f} min of wall time" if walls else ""
-        lines += [f"## Hm0 = {r['hm0']:g} m (Hm0/d = {r['hm0'] / D:.3g}), dx = {r['dx']:g} m"
-                  + ("" if r["absorption"] else ", the paddle not absorbing"), "",
+        lines += [f"## {title(r)}", "",
                   f"Flume {r['length']:g} m long, {r['components']} components{wall}.", "",
-                  "| x (m) | Hm0 (m) | Hm0 / components' | " + " | ".join(b[0] for b in BANDS) + " |",
-                  "|---|---|---|" + "---|" * len(BANDS)]
-        for x, hm, ratio, bands in r["rows"]:
-            lines.append(f"| {x:.2f} | {hm:.4f} | {ratio:.3f} | " + " | ".join(f"{b:.2f}" for b in bands) + " |")
+                  "| x (m) | Hm0 (m) | Hm0 / components' | " + " | ".join(b[0] for b in BANDS)
+                  + " | below the band: rms (bound) mm | above it: rms (bound) mm |",
+                  "|---|---|---|" + "---|" * (len(BANDS) + 2)]
+        for x, hm, ratio, bands, outside in r["rows"]:
+            lines.append(f"| {x:.2f} | {hm:.4f} | {ratio:.3f} | " + " | ".join(f"{b:.2f}" for b in bands) + " | "
+                         + " | ".join(f"{m:.2f} ({b:.2f})" for m, b in outside) + " |")
         lines.append("")
     write_keeping_reading(OUT / "storm_sea.md", "\n".join(lines))
     print("\n".join(lines))
@@ -142,6 +166,7 @@ def main():
     ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); with --report, "
                     "what the runs used")
     ap.add_argument("--no-absorption", action="store_true", help="the paddle does not absorb")
+    ap.add_argument("--order", type=int, default=1, choices=(1, 2), help="the paddle's order (default 1)")
     ap.add_argument("--report", nargs="+", metavar="OUT.h5", help="write the page from runs made before")
     ap.add_argument("--folder", help="where the runs are written (default: a temporary folder)")
     args = ap.parse_args()
@@ -152,7 +177,9 @@ def main():
 
         numba.set_num_threads(args.threads)
     folder = Path(args.folder or tempfile.mkdtemp(prefix="storm_sea_"))
-    made = [make_run(folder, args.dx, hm0, args.to, not args.no_absorption) for hm0 in (args.hm0 or [HM0, HM0 / 2])]
+    folder.mkdir(parents=True, exist_ok=True)
+    made = [make_run(folder, args.dx, hm0, args.to, not args.no_absorption, args.order)
+            for hm0 in (args.hm0 or [HM0, HM0 / 2])]
     report([h5 for h5, _ in made], args.threads or os.cpu_count(), [w for _, w in made])
 
 

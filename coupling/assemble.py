@@ -190,9 +190,9 @@ def sea_of(wm, t_end, g, where="[wavemaker]"):
 
     if wm["components"] and wm["duration"]:
         raise SceneError(f"{where}: give components or duration, not both (both set the component frequencies)")
-    if wm["order"] != 1:
-        raise SceneError(f"{where} order: order = 2 applies to regular waves only; an irregular sea is made "
-                         "to first order (leave order out)")
+    if wm["order"] == 2 and wm["components"]:
+        raise SceneError(f"{where} order: order = 2 needs the components on the multiples of 1/duration, so that "
+                         "the sums and differences of their frequencies repeat with them: leave components out")
     try:
         return Sea(Hm0=wm["Hm0"], Tp=wm["Tp"], depth=wm["depth"], kind=wm["spectrum"], gamma=wm.get("gamma") or 1.0,
                    f_min=wm["f_min"], f_max=wm["f_max"], components=wm["components"],

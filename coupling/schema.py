@@ -182,7 +182,8 @@ SCHEMA = {
     }),
     "wavemaker": Section(doc="A piston wavemaker (fluid/wavemaker.py, fluid/sea.py, docs/wavemaker.md): regular "
                          "waves by linear theory (paper eq. 23-24) or an irregular sea (JONSWAP or "
-                         "Pierson-Moskowitz) as a sum of linear components, with active absorption (eq. 25); "
+                         "Pierson-Moskowitz) as a sum of linear components (with order = 2 their second-order "
+                         "waves too, fluid/second_order.py), with active absorption (eq. 25); "
                          "absent means no moving boundary.",
                          kinds={"regular": ("H", "T"), "jonswap": ("Hm0", "Tp"), "pm": ("Hm0", "Tp")},
                          kind_key="spectrum", keys={
@@ -214,8 +215,8 @@ SCHEMA = {
         "swl": Key(float, 0.0, "m", "z of the still-water level (the bed is at swl − depth)"),
         "height": Key(float, 0.0, "m", "paddle height above the bed; 0 means 1.5 × depth", low=0.0),
         "ramp": Key(float, 2.0, "periods", "duration of the half-cosine start-up ramp (periods T, or Tp)", low=0.0),
-        "order": Key(int, 1, "", "1: linear paddle motion; 2: Madsen's second-order motion (Stokes-2 waves; "
-                     "regular waves only)", low=1),
+        "order": Key(int, 1, "", "1: linear paddle motion; 2: second order: Madsen's motion and Stokes-2 waves "
+                     "for a regular wave, the sum and difference waves of every pair of components for a sea", low=1),
         "absorption": Key(bool, True, "", "active absorption: U = U_target + G (η_target − η_measured) "
                           "(paper eq. 25)"),
         "gain": Key(str, "dispersive", "", "absorption gain G: dispersive ω/(H/S) (at the peak for a sea), or "

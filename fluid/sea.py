@@ -21,7 +21,8 @@ the face's motion are
     η(t, x) = Σ a_i cos(ω_i t − k_i x + φ_i),   X(t) = Σ (a_i / W_i) sin(ω_i t + φ_i),
 
 W_i = H/S of Biesel at k_i d (the linear piston law, as for a regular wave with
-a = H/2).
+a = H/2). To second order the pairs of components add their bound waves and the paddle
+motion that makes them: fluid/second_order.py.
 """
 import math
 
@@ -77,13 +78,14 @@ class Sea:
         self.f_max = f_max if f_max > 0 else 3.0 * fp
         if not self.f_min < fp < self.f_max:
             raise ValueError(f"Sea: the band {self.f_min:g}-{self.f_max:g} Hz must hold the peak fp = {fp:g} Hz")
+        self.repeat = None                                # the period after which the signal repeats
         if components > 0:
             self.df = (self.f_max - self.f_min) / components
             self.f = self.f_min + (np.arange(components) + 0.5) * self.df
         else:
             if duration <= 0:
                 raise ValueError("Sea: give a number of components or a duration")
-            self.df = 1.0 / duration
+            self.df, self.repeat = 1.0 / duration, duration
             self.f = np.arange(math.ceil(self.f_min * duration - 1e-9), math.floor(self.f_max * duration + 1e-9) + 1) \
                 * self.df
             if self.f.size < 2:

@@ -119,7 +119,9 @@ class Piston:
 
     With ``sea`` (fluid/sea.Sea) the paddle makes that irregular sea instead, H and T
     being its Hm0 and Tp: the ramp lasts ``ramp_periods`` Tp, and the absorption's gain and
-    filters are those of the peak frequency (exact there, approximate away from it).
+    filters are those of the peak frequency (exact there, approximate away from it). With
+    ``order`` 2 it adds the second-order motion of every pair of components and their bound
+    waves to the target surface (fluid/second_order.py), ramped by r² as for a regular wave.
     """
 
     kind = PISTON
@@ -129,10 +131,15 @@ class Piston:
                  gain="dispersive", order=1, drift_periods=2.0, gauge_offset=0.0, g=9.81, sea=None):
         if gain not in ("dispersive", "shallow"):
             raise ValueError(f"Piston: gain must be 'dispersive' or 'shallow', got {gain!r}")
-        if order not in (1, 2) or (sea is not None and order != 1):
-            raise ValueError(f"Piston: order must be 1 or 2 (1 for an irregular sea), got {order!r}")
+        if order not in (1, 2):
+            raise ValueError(f"Piston: order must be 1 or 2, got {order!r}")
         self.wave = LinearWave(H, T, depth, g)        # with a sea: its peak wave (Hm0, Tp)
         self.sea = sea
+        self.sea2 = None
+        if sea is not None and order == 2:
+            from .second_order import SeaSecondOrder
+
+            self.sea2 = SeaSecondOrder(sea, g)
         self.x0, self.swl, self.depth = x0, swl, depth
         self.bed = swl - depth
         self.height = height if height > 0 else 1.5 * depth
@@ -204,12 +211,17 @@ class Piston:
 
     # --- the paddle law ----------------------------------------------------------------
     def target_motion(self, t):
-        """(X, U) of the generating motion: r (S/2) sin ωt [+ r² x2 sin 2ωt] and its derivative."""
+        """(X, U) of the generating motion: r (S/2) sin ωt [+ r² x2 sin 2ωt] and its derivative
+        (for a sea r X1 [+ r² X2])."""
         wv = self.wave
         r, dr = ramp(t, self.t_ramp)
         if self.sea is not None:
             X, U = self.sea.motion(t)
-            return r * X, r * U + dr * X
+            X, U = r * X, r * U + dr * X
+            if self.sea2 is not None:
+                X2, U2 = self.sea2.motion(t)
+                X, U = X + r * r * X2, U + r * r * U2 + 2 * r * dr * X2
+            return X, U
         s, c = math.sin(wv.omega * t), math.cos(wv.omega * t)
         half = 0.5 * wv.stroke
         X = r * half * s
@@ -226,7 +238,8 @@ class Piston:
         wv = self.wave
         r, _ = ramp(t, self.t_ramp)
         if self.sea is not None:
-            return r * self.sea.elevation(t, distance)
+            eta = r * self.sea.elevation(t, distance)
+            return eta if self.sea2 is None else eta + r * r * self.sea2.elevation(t, distance)
         theta = wv.omega * t - wv.k * distance
         eta = r * 0.5 * wv.H * math.cos(theta)
         if self.order == 2:

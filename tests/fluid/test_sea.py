@@ -131,7 +131,7 @@ x0 = 0.0
 
 
 @pytest.mark.parametrize("extra, message", [
-    ("order = 2\n", "order = 2 applies to regular waves only"),
+    ("order = 2\ncomponents = 50\n", "order = 2 needs the components on the multiples of 1/duration"),
     ("f_min = 1.0\n", "must hold the peak"),
     ("components = 50\nduration = 20.0\n", "give components or duration, not both"),
     ("f_max = 8.0\n", "f_max: a period of 0.125 s makes waves at most 0.0244 m long"),
@@ -152,7 +152,7 @@ def test_the_irregular_breakwater_case_makes_its_sea():
     """cases/breakwater_irregular.toml at dx = 0.02 m (its shortest component, 2.5 Hz, is then
     12.5 dx long, and its 0.4 m of depth 20 rows): the paddle carries the JONSWAP sea of the case, 834 components at the
     multiples of 1/400 Hz over 0.5-3 fp, and after 20 steps its face is where the ramped
-    sum of the components puts it."""
+    sum of the components and of their second-order motion puts it."""
     from coupling.runner import Simulation
     from coupling.scene import load_scene
     from fluid.wavemaker import ramp
@@ -166,6 +166,6 @@ def test_the_irregular_breakwater_case_makes_its_sea():
     for _ in range(20):
         sim.step()
     r, _ = ramp(sim.t, piston.t_ramp)
-    assert piston.x - piston.x0 - piston.xc - piston.uc * (sim.t - piston.t_a) == pytest.approx(r * sea.motion(sim.t)[0],
-                                                                                                 abs=1e-12)
+    X = r * sea.motion(sim.t)[0] + r * r * piston.sea2.motion(sim.t)[0]     # the case's paddle is of order 2
+    assert piston.x - piston.x0 - piston.xc - piston.uc * (sim.t - piston.t_a) == pytest.approx(X, abs=1e-12)
     sim.close()
