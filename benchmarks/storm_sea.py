@@ -10,7 +10,8 @@ them: Hm0 = 4 √(Σ|A_i|²/2) and, over the target's, the energy in the bands b
 travel slower than the record waits for: at the far gauges they are in it only in part, and
 that column reads low there). Outside the band (below f_min, above f_max) the record's rms
 beside that of the sea's bound second-order waves at the gauge (fluid/second_order.py), which a
-paddle of order 2 makes and one of order 1 makes together with free waves. Writes docs/validation/storm_sea.md (its text from the
+paddle of order 2 makes and one of order 1 makes together with free waves, and the record's gain on
+them (1 at 0° where it holds them and nothing correlated with them). Writes docs/validation/storm_sea.md (its text from the
 "## Reading" heading on is hand-written and kept) and storm_sea.png.
 
     python benchmarks/storm_sea.py                        # dx = 0.02 m, both heights, gauges to 6 m
@@ -96,20 +97,29 @@ def measure(h5):
         target = sea.a ** 2 / 2
         bands = [np.sum(energy[b]) / np.sum(target[b]) if b.any() else np.nan
                  for b in ((sea.f >= lo * fp - 1e-9) & (sea.f < hi * fp - 1e-9) for _, lo, hi in BANDS)]
-        times = t0 + np.arange(0.0, RECORD, 0.002)
-        fb, Sb = welch(times, np.array([bound.elevation(ti, x) for ti in times]), t0, t0 + RECORD, segments=1,
-                       window_name="boxcar")
-        outside = [(rms(f, S, lo, hi), rms(fb, Sb, lo, hi)) for lo, hi in ((0.0, sea.f_min), (sea.f_max, np.inf))]
-        rows.append((x, 4 * np.sqrt(np.sum(energy)), np.sqrt(np.sum(energy) / np.sum(target)), bands, outside))
+        rows.append((x, 4 * np.sqrt(np.sum(energy)), np.sqrt(np.sum(energy) / np.sum(target)), bands,
+                     outside_the_band(t, eta, t0, sea, lambda ti: bound.elevation(ti, x))))
     length = max(w["x1"] for w in scene["wall"] if w["kind"] == "tank")
     return dict(dx=scene["fluid"]["dx"], hm0=wm["Hm0"], absorption=wm["absorption"], order=wm["order"],
                 length=length, components=sea.f.size, rows=rows)
 
 
-def rms(f, S, lo, hi):
-    """The rms (mm) of a periodogram's bins strictly between lo and hi Hz, the mean left out."""
-    inside = (f > max(lo, 0.0) + 1e-9) & (f < hi - 1e-9)
-    return 1e3 * np.sqrt(np.sum(S[inside]) * (f[1] - f[0]))
+def outside_the_band(t, eta, t0, sea, bound, dt=0.002):
+    """Below the sea's band (0 < f < f_min) and above it (f > f_max), over the record from t0:
+    the record's rms and the bound waves' (mm), and the least-squares gain of the record on the
+    bound waves, Σ M B*/Σ |B|² over the bins (magnitude and phase in degrees); 1 at 0° where
+    the record holds the bound waves and nothing else is correlated with them."""
+    times = t0 + np.arange(0.0, RECORD, dt)
+    M = np.fft.rfft(np.interp(times, t, eta)) / times.size
+    B = np.fft.rfft([bound(ti) for ti in times]) / times.size
+    f = np.fft.rfftfreq(times.size, dt)
+    out = []
+    for lo, hi in ((0.0, sea.f_min), (sea.f_max, np.inf)):
+        b = (f > lo + 1e-9) & (f < hi - 1e-9)
+        gain = np.sum(M[b] * np.conj(B[b])) / np.sum(np.abs(B[b]) ** 2)
+        out.append((1e3 * np.sqrt(2 * np.sum(np.abs(M[b]) ** 2)), 1e3 * np.sqrt(2 * np.sum(np.abs(B[b]) ** 2)),
+                    abs(gain), np.degrees(np.angle(gain))))
+    return out
 
 
 def title(r):
@@ -148,11 +158,11 @@ def report(runs, threads, walls=None):
         lines += [f"## {title(r)}", "",
                   f"Flume {r['length']:g} m long, {r['components']} components{wall}.", "",
                   "| x (m) | Hm0 (m) | Hm0 / components' | " + " | ".join(b[0] for b in BANDS)
-                  + " | below the band: rms (bound) mm | above it: rms (bound) mm |",
+                  + " | below the band: rms (bound) mm, gain on the bound | above it |",
                   "|---|---|---|" + "---|" * (len(BANDS) + 2)]
         for x, hm, ratio, bands, outside in r["rows"]:
             lines.append(f"| {x:.2f} | {hm:.4f} | {ratio:.3f} | " + " | ".join(f"{b:.2f}" for b in bands) + " | "
-                         + " | ".join(f"{m:.2f} ({b:.2f})" for m, b in outside) + " |")
+                         + " | ".join(f"{m:.2f} ({b:.2f}), {g:.2f} at {ph:.0f}°" for m, b, g, ph in outside) + " |")
         lines.append("")
     write_keeping_reading(OUT / "storm_sea.md", "\n".join(lines))
     print("\n".join(lines))
