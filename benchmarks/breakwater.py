@@ -28,6 +28,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from machine import threads_used  # noqa: E402
+
 from coupling.summary import per_wave_peaks, running_mean, summarize  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 
@@ -67,9 +69,9 @@ def snapshots(f, times, name):
     plt.close(fig)
 
 
-def report(h5, threads=None, page="breakwater"):
+def report(h5, threads=0, page="breakwater"):
     """Write docs/validation/PAGE.md and its figures (PAGE_*.png) from the output ``h5``;
-    ``threads``, which the file does not record, goes in the wall-time sentence. An existing
+    the numba threads it recorded (or ``threads`` where it does not) go in the wall-time sentence. An existing
     page's text from its "## Reading" heading on is kept after the generated part."""
     with h5py.File(h5) as f:
         t_end, wall = f["run/t"][-1], f["run/wall_s"][-1]
@@ -77,7 +79,7 @@ def report(h5, threads=None, page="breakwater"):
                  f"`benchmarks/breakwater.py`, {datetime.date.today()}, {platform.node()} (2 cores). "
                  f"Case `cases/breakwater.toml` as run (root attribute `scene` of the output), "
                  f"simulated to t = {t_end:.2f} s in {f['run/step'][-1]} steps"
-                 + f", {wall / 60:.1f} min of wall time ({threads or 'unrecorded'} numba thread(s) on a "
+                 + f", {wall / 60:.1f} min of wall time ({threads_used([h5], threads)} on a "
                  f"{os.cpu_count()}-core machine shared with other jobs).", ""]
         scene = tomllib.loads(f.attrs["scene"])            # the resolved scene: every key present
         dx, cfl, turbulence = scene["fluid"]["dx"], scene["run"]["cfl"], scene["fluid"]["turbulence"]
@@ -219,12 +221,12 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("-o", "--output", default=str(ROOT / "breakwater.h5"))
     ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); "
-                    "with --report, what the run used (the file does not record it)")
+                    "with --report, what the run used if its file does not record it")
     args = ap.parse_args()
     if args.report:
-        return report(args.report, args.threads or None, args.page)
+        return report(args.report, args.threads, args.page)
     run_case(CASE, args.output, args.threads, args.set)
-    report(args.output, args.threads or os.cpu_count(), args.page)
+    report(args.output, page=args.page)
 
 
 if __name__ == "__main__":

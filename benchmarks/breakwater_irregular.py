@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from breakwater import run_case  # noqa: E402  (benchmarks/breakwater.py)
+from machine import threads_used  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
 from coupling.spectra import incident_reflected  # noqa: E402
 from coupling.summary import summarize  # noqa: E402
@@ -34,7 +35,7 @@ OUT = ROOT / "docs" / "validation"
 CROWN = ("p8", "p9", "p10")
 
 
-def report(h5, threads=None, t0=None):
+def report(h5, threads=0, t0=None):
     """Write docs/validation/breakwater_irregular.md and its figure from the output ``h5``;
     ``t0``: start every window there (default: when the sea is established at each probe)."""
     s = summarize(h5, t0)
@@ -66,7 +67,7 @@ def report(h5, threads=None, t0=None):
              f"`benchmarks/breakwater_irregular.py`, {datetime.date.today()}, {platform.node()} ({os.cpu_count()} "
              f"cores). Case `cases/breakwater_irregular.toml` as run: dx = {scene['fluid']['dx']:g} m, "
              f"simulated to t = {run['t_s']:.1f} s in {run['steps']} steps, {run['wall_s'] / 60:.1f} min of wall "
-             f"time ({threads or 'unrecorded'} numba thread(s)), {run.get('fluid_particles', '?')} fluid particles. "
+             f"time ({threads_used([h5], threads)}), {run.get('fluid_particles', '?')} fluid particles. "
              f"Target: {wm['spectrum']} Hm0 = {wm['Hm0']:g} m, Tp = {wm['Tp']:g} s, {sea.f.size} components over "
              f"{sea.f_min:.3g}-{sea.f_max:.3g} Hz holding {sea.band_share:.1%} of the target's m0.", ""]
     if run["t_s"] < scene["run"]["t_end"] - 1e-6 or run["t_s"] < 100 * wm["Tp"]:
@@ -108,12 +109,12 @@ def main():
     ap.add_argument("-o", "--output", default=str(ROOT / "breakwater_irregular.h5"))
     ap.add_argument("--from", dest="t0", type=float, help="with --report: start every window at T0 (s)")
     ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); "
-                    "with --report, what the run used (the file does not record it)")
+                    "with --report, what the run used if its file does not record it")
     args = ap.parse_args()
     if args.report:
-        return report(args.report, args.threads or None, args.t0)
+        return report(args.report, args.threads, args.t0)
     run_case(CASE, args.output, args.threads, args.set)
-    report(args.output, args.threads or os.cpu_count())
+    report(args.output)
 
 
 if __name__ == "__main__":

@@ -9,3 +9,21 @@ def cpu_model() -> str:
     lines = info.read_text().splitlines() if info.exists() else []
     return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")),
                 platform.processor())
+
+
+def threads_used(paths, told=0) -> str:
+    """The numba threads the runs ``paths`` recorded (the output's root attribute
+    ``numba_threads``; ``told``, the report's --threads, for files that do not record them),
+    as "1 numba thread", "2 numba threads", "1-2 numba threads" or "unrecorded numba threads"."""
+    import h5py
+    import numpy as np
+
+    counts = set()
+    for path in paths:
+        with h5py.File(path) as f:
+            recorded = np.atleast_1d(f.attrs.get("numba_threads", []))
+        if recorded.size == 0 and not told:
+            return "unrecorded numba threads"
+        counts.update(int(n) for n in recorded) if recorded.size else counts.add(told)
+    lo, hi = min(counts), max(counts)
+    return f"{lo}-{hi} numba threads" if lo != hi else f"{lo} numba thread" + ("s" if lo > 1 else "")

@@ -31,6 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from coupling.runner import run as run_scene  # noqa: E402
+from machine import threads_used  # noqa: E402
 from coupling.scene import load_scene, validate  # noqa: E402
 from coupling.waves import analyse, harmonics, read_gauges  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
@@ -74,7 +75,6 @@ def main(argv=None):
 
         with h5py.File(h5) as hf:
             scene = validate(tomllib.loads(hf.attrs["scene"]))
-        threads = args.threads or None          # the file does not record them: say with --threads
     else:
         sets = [f"run.t_end={args.t_end}", "output.frames=false", "output.probe_dt=0.01"] + args.set
         if args.dx:
@@ -84,7 +84,6 @@ def main(argv=None):
         code = run_scene(scene, h5, str(CASE), progress=sys.stderr.isatty())
         if code != 0:
             raise SystemExit(f"the run stopped with exit code {code}; output in {h5}")
-        threads = numba.get_num_threads()
     wm, f = scene["wavemaker"], scene["fluid"]
     wave = LinearWave(wm["H"], wm["T"], wm["depth"], scene["run"]["gravity"])
     x_wall = max(w["x1"] for w in scene["wall"] if w["kind"] == "tank")
@@ -128,7 +127,7 @@ def main(argv=None):
               f"wall pressure {f['wall_rule']}")
     lines = ["# Standing wave in the paper's flume (§5, Fig. 5)", "",
              f"`benchmarks/standing_wave.py{(' ' + ' '.join(_shown(argv or sys.argv[1:]))) if (argv or sys.argv[1:]) else ''}`, "
-             f"{datetime.date.today()}, {threads or 'unrecorded'} numba thread(s) on a {os.cpu_count()}-core machine "
+             f"{datetime.date.today()}, {threads_used([h5], args.threads)} on a {os.cpu_count()}-core machine "
              "shared with other jobs. Case `cases/standing_wave.toml`: flume 9.0 m, piston "
              f"at x = {wm['x0']} m with active absorption ({wm['gain']} gain), vertical wall at x = {x_wall:g} m, "
              f"d = {wm['depth']} m, H = {wm['H']} m, T = {wm['T']} s (linear theory: L = {wave.L:.4f} m, "

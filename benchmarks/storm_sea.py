@@ -36,7 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from machine import cpu_model  # noqa: E402
+from machine import cpu_model, threads_used  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -129,7 +129,7 @@ def title(r):
             + (", the paddle to second order" if r["order"] == 2 else ""))
 
 
-def report(runs, threads, walls=None):
+def report(runs, threads=0, walls=None):
     """Write docs/validation/storm_sea.md and storm_sea.png from the outputs ``runs``."""
     results = [measure(h5) for h5 in runs]
     fig, ax = plt.subplots(figsize=(7, 3.6))
@@ -148,7 +148,7 @@ def report(runs, threads, walls=None):
     plt.close(fig)
     lines = ["# The storm case's sea in an empty flume", "",
              f"`benchmarks/storm_sea.py`, {datetime.date.today()} on {platform.node()}: {cpu_model()}, "
-             f"{os.cpu_count()} cores, {threads or 'unrecorded'} numba thread(s), Python {platform.python_version()}. "
+             f"{os.cpu_count()} cores, {threads_used(runs, threads)}, Python {platform.python_version()}. "
              f"JONSWAP, Tp = {TP:g} s, depth {D:g} m, components every 0.1 Hz over 0.5-3 fp; the flume and the "
              "measures: the module docstring. Energy per band over the target's; Hm0 over the components' "
              "(whose own Hm0 is 0.5 % under the target's: the band holds 99 % of m0).", "",
@@ -174,14 +174,14 @@ def main():
     ap.add_argument("--hm0", type=float, action="append", help=f"Hm0 (m); default {HM0:g} and {HM0 / 2:g}")
     ap.add_argument("--to", type=float, default=TOE, help=f"the farthest gauge (m), default the toe's {TOE:g}")
     ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); with --report, "
-                    "what the runs used")
+                    "what the runs used if their files do not record it")
     ap.add_argument("--no-absorption", action="store_true", help="the paddle does not absorb")
     ap.add_argument("--order", type=int, default=1, choices=(1, 2), help="the paddle's order (default 1)")
     ap.add_argument("--report", nargs="+", metavar="OUT.h5", help="write the page from runs made before")
     ap.add_argument("--folder", help="where the runs are written (default: a temporary folder)")
     args = ap.parse_args()
     if args.report:
-        return report(args.report, args.threads or None)
+        return report(args.report, args.threads)
     if args.threads:
         import numba
 
@@ -190,7 +190,7 @@ def main():
     folder.mkdir(parents=True, exist_ok=True)
     made = [make_run(folder, args.dx, hm0, args.to, not args.no_absorption, args.order)
             for hm0 in (args.hm0 or [HM0, HM0 / 2])]
-    report([h5 for h5, _ in made], args.threads or os.cpu_count(), [w for _, w in made])
+    report([h5 for h5, _ in made], walls=[w for _, w in made])
 
 
 if __name__ == "__main__":

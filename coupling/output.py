@@ -70,6 +70,12 @@ class Output:
         self.frame_times = [float(self.frames[f"{n:06d}"].attrs["t"]) for n in range(lengths["frames"])]
         self.flush()
 
+    def record_threads(self, n: int):
+        """Append the numba thread count of this session of the run (its start, or a resume)
+        to the root attribute ``numba_threads``."""
+        before = self.file.attrs.get("numba_threads", np.zeros(0, np.int64))
+        self.file.attrs["numba_threads"] = np.append(before, np.int64(n))
+
     def lengths(self) -> dict:
         """How far the frames ("frames") and every series (by path) reach, buffers flushed."""
         self.flush()

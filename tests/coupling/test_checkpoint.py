@@ -142,7 +142,8 @@ def flume(tmp_path_factory):
 def test_fluid_run_interrupted_and_resumed_is_bit_identical(tmp_path, flume):
     """Stopped by SIGINT after step 200 (t = 0.147 s, right after a reorder at 200), resumed
     to the end: every particle array, the rates, t and dt, and every output series and frame
-    equal the uninterrupted run's bit for bit, with nothing doubled."""
+    equal the uninterrupted run's bit for bit, with nothing doubled; the file records the
+    numba threads of both sessions."""
     _, scene, ref_state, ref_out = flume
     out = tmp_path / "run.h5"
     stopped = child(tmp_path, "x.npz", "run", str(scene), "-o", str(out), stop_at=200)
@@ -158,6 +159,8 @@ def test_fluid_run_interrupted_and_resumed_is_bit_identical(tmp_path, flume):
     assert differing(dict(np.load(tmp_path / "end.npz")), ref_state) == []
     assert differing(datasets(out), ref_out) == []
     assert not checkpoint.path_for(out).exists()          # a complete run keeps no checkpoint
+    with h5py.File(out, "r") as f:
+        assert list(f.attrs["numba_threads"]) == [1, 1]   # the start and the resume, each on one thread
 
 
 def test_sigkill_during_a_checkpoint_write_resumes_from_the_previous_one(tmp_path, flume):
