@@ -30,7 +30,7 @@ STEPS = 60
 def as_laid(sim):
     """``sim`` set to step its water as laid, without the settle before t = 0 (fluid/settle.py):
     what is timed here is the step, and settling 40,000 particles takes thousands of them."""
-    sim.fluid._settled = True
+    sim.fluid.as_laid()
     return sim
 
 

@@ -96,6 +96,10 @@ class FluidSolver:
         self._settled = True
         return settle.settle(self)
 
+    def as_laid(self):
+        """Step the water as laid, without settling it first (timings of the step itself)."""
+        self._settled = True
+
     @contextlib.contextmanager
     def boundaries_held(self):
         """While active, the moving boundaries neither move nor observe the water."""
