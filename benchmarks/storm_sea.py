@@ -8,11 +8,12 @@ each component whole: its amplitude is the record's Fourier coefficient at its f
 them: Hm0 = 4 √(Σ|A_i|²/2) and, over the target's, the energy in the bands below 0.8 fp,
 0.8-1.25 fp, 1.25-1.5 fp and above (the components above 1.5 fp, 13.5 % of the target's m0,
 travel slower than the record waits for: at the far gauges they are in it only in part, and
-that column reads low there). Outside the band (below f_min, above f_max) the record's rms
+that column reads low there). Outside the band (below f_min, above f_max): the record's rms
 beside that of the sea's bound second-order waves at the gauge (fluid/second_order.py), which a
-paddle of order 2 makes and one of order 1 makes together with free waves, and the record's gain on
-them (1 at 0° where it holds them and nothing correlated with them). Writes docs/validation/storm_sea.md (its text from the
-"## Reading" heading on is hand-written and kept) and storm_sea.png.
+paddle of order 2 makes and one of order 1 makes together with free waves, and the record's
+gain on them (1 at 0° where it holds them and nothing correlated with them). Writes
+docs/validation/storm_sea.md (its text from the "## Reading" heading on is hand-written and
+kept) and storm_sea.png.
 
     python benchmarks/storm_sea.py                        # dx = 0.02 m, both heights, gauges to 6 m
     python benchmarks/storm_sea.py --dx 0.01 --to 3 --hm0 0.14 --threads 1
@@ -72,7 +73,8 @@ def make_run(folder, dx, hm0, to, absorption=True, order=1):
     path = flume(folder, d=D, H=hm0, T=TP, dx=dx, length=round(length, 2), t_end=window_start(to + 0.2) + RECORD,
                  gauges=gauges, end="sponge", spectrum="jonswap",
                  wavemaker_extra=f"duration = {RECORD:g}\norder = {order}", absorption=absorption,
-                 name=f"storm_sea_dx{dx:g}_hm0{hm0:g}" + ("" if absorption else "_noabs") + ("_order2" if order == 2 else ""))
+                 name=f"storm_sea_dx{dx:g}_hm0{hm0:g}" + ("" if absorption else "_noabs")
+                 + ("_order2" if order == 2 else ""))
     out = path.with_suffix(".h5")
     t = time.perf_counter()
     assert run(load_scene(path), out, str(path), progress=False, checkpoint_every=0) == 0
