@@ -25,7 +25,8 @@ keeps them):
 - difference waves, whose free waves are long: the flux through the fixed section at the mean
   face, d dX2/dt + d(X1 η1)/dt, equals the bound wave's total flux (Ω/κ) η2 (continuity:
   η2 travels at Ω/κ). It is exact as Ω → 0, where the near field can store no volume; there
-  the paddle follows the set-down under each group, X2 ≈ c_g η2/(iΩ d).
+  the paddle follows the set-down under each group, X2 ≈ c_g η2/(iΩ d). In a flume the sea
+  then holds its bound long waves (docs/validation/storm_sea.md).
 
 The components lie on multiples of 1/D (a sea with a duration D), so every sum and difference
 lies on them too and the second-order motion repeats after D: it is tabulated over D by an
