@@ -134,19 +134,19 @@ def title(r):
 def report(runs, threads=0, walls=None):
     """Write docs/validation/storm_sea.md and storm_sea.png from the outputs ``runs``."""
     results = [measure(h5) for h5 in runs]
-    fig, ax = plt.subplots(figsize=(7, 3.6))
+    fig, ax = plt.subplots(figsize=(10, 3.6))
     for r in results:
         x = [row[0] for row in r["rows"]]
         ax.plot(x, [row[2] for row in r["rows"]], "o-" if r["absorption"] else "s--", ms=3, label=title(r))
     ax.axvline(TOE, color="0.6", lw=0.8)
-    ax.text(TOE, 0.62, " toe", color="0.4", fontsize=8)
-    ax.set_ylim(0.6, 1.05)
+    ax.text(TOE, 0.57, " toe", color="0.4", fontsize=8)
+    ax.set_ylim(0.55, 1.05)
     ax.set_xlabel("distance from the paddle (m)")
     ax.set_ylabel("Hm0 / target's components")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
-    fig.savefig(OUT / "storm_sea.png", dpi=90)
+    fig.savefig(OUT / "storm_sea.png", dpi=90, bbox_inches="tight")
     plt.close(fig)
     lines = ["# The storm case's sea in an empty flume", "",
              f"`benchmarks/storm_sea.py`, {datetime.date.today()} on {platform.node()}: {cpu_model()}, "
