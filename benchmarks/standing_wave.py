@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 
 from coupling.runner import run as run_scene  # noqa: E402
 from machine import threads_used  # noqa: E402
+from results_file import write_keeping_reading  # noqa: E402
 from coupling.scene import load_scene, validate  # noqa: E402
 from coupling.waves import analyse, harmonics, read_gauges  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
@@ -148,7 +149,7 @@ def main(argv=None):
                      f"{target:.4f}{' (node)' if node else ''} | {s.range / target:.2f} | {s.range / wave.H:.2f} | "
                      f"{amps[0]:.4f} | {amps[1]:.4f} | {s.H:.4f} | {s.T:.3f} |")
     lines += ["", "Aim: antinodes within 5 % of 2H, nodes under 0.25 H.", ""]
-    (out / "standing_wave.md").write_text("\n".join(lines))
+    write_keeping_reading(out / "standing_wave.md", "\n".join(lines))
     print("\n".join(lines))
     return rows, wall
 
