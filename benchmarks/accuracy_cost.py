@@ -290,12 +290,12 @@ READING = {
 
 
 CASES = {
-    "hydrostatic": Case(hydrostatic, [0.08, 0.04, 0.02, 0.01], OPTIONS,
+    "hydrostatic": Case(hydrostatic, [0.1, 0.05, 0.025, 0.0125], OPTIONS,
                         "|p̄/ρg(H − z) − 1| at the bottom probe, 0.5 ≤ t ≤ 1 s", "max speed / √(gH)",
                         "The probe interpolates the fluid's pressure 0.05 m above the floor (Shepard-normalised kernel sum); "
                         "the tank starts from the hydrostatic density, so the error is what the scheme and the walls make "
                         "of a state that should not change."),
-    "dam_break": Case(dam_break, [0.04, 0.02, 0.01, 0.005], OPTIONS,
+    "dam_break": Case(dam_break, [0.05, 0.025, 0.0125, 0.00625], OPTIONS,
                       "RMS of Z/Z_exp − 1, Martin & Moyce, T ≤ 3", "front speed / experiment's − 1",
                       "The reference is an experiment, not the limit the scheme converges to: SPH fronts lead Martin & "
                       "Moyce early on (their gate took time to lift; PySPH's WCSPH is 12-16 % RMS ahead, references.md §3), "
@@ -485,7 +485,8 @@ def report(rows, out, total_wall, argv):
              f"{when}, on {machine()}. {this}The timed loops of the table sum to "
              f"{sum(r.wall_s for r in rows if math.isfinite(r.wall_s)) / 60:.1f} min. {CONDITIONS}", "",
              "Every case with a known reference (references.md) is run over a ladder of resolutions (each spacing half "
-             "the last) with each fluid option: the Riemann scheme (β_min as the case has it: 0.2, 0 in the flume) "
+             "the last, each a whole fraction of the water's depth and width, so that it is laid as the scene says) "
+             "with each fluid option: the Riemann scheme (β_min as the case has it: 0.2, 0 in the flume) "
              "with CSPM (`fluid.correction=\"cspm\"`), without (`\"none\"`), and the classic scheme (artificial "
              "viscosity + δ-SPH); each with the cubic spline (h = 1.3 dx) and Wendland C2 (h = 2 dx). The DEM cases "
              "are run over the DEM step h = dt_DEM / substeps, substeps 1, 2, 4, 8, 16. "
