@@ -56,6 +56,7 @@ from coupling.runner import Simulation  # noqa: E402
 from coupling.scene import SceneError, load_scene  # noqa: E402
 from coupling.waves import analyse  # noqa: E402
 from fluid.errors import Unstable  # noqa: E402
+from fluid.particles import FLUID  # noqa: E402
 from fluid.wavemaker import LinearWave  # noqa: E402
 
 SCHEMES = {"riemann+cspm": ("riemann", "cspm"), "riemann": ("riemann", "none"), "classic": ("classic", "none")}
@@ -174,11 +175,20 @@ def floating_box(option, dx, folder, t_end=2.5, settled=1.5):
     scene = load_scene(case, overrides(option, dx, t_end))
     box, rho_w = scene["body"][0], scene["fluid"]["rho0"]
     draft = box["density"] / rho_w * box["height"]
+    tank = next(w for w in scene["wall"] if w["kind"] == "tank")
+    width = tank["x1"] - tank["x0"]
     sim = Simulation(scene, str(case))
 
     def sample(sim):
+        # the still-water level from the water's volume V and the box's submerged part,
+        # level (W − B) = V − B·bottom + bed·W (the box's bottom under the level, its top above)
         s = sim.coupler.state
-        return np.mean(sim.sample()) - (s["z"][0] - 0.5 * box["height"]), s["theta"][0]
+        bottom = s["z"][0] - 0.5 * box["height"]
+        P = sim.fluid.particles                 # reordered now and then: the mask each time
+        water = P.kind == FLUID
+        volume = float(np.sum(P.m[water] / P.rho[water]))
+        level = (volume - box["width"] * bottom + tank["z0"] * width) / (width - box["width"])
+        return level - bottom, s["theta"][0]
 
     def measure(s):
         late = s[:, 0] >= settled
@@ -251,41 +261,46 @@ class Case:
 
 # What the runs of 2026-12-17 show, case by case (written from their table: rewrite it when
 # the numbers change), and how they were run.
-RUNS = "2026-12-17"
-CONDITIONS = ("The runs of 2026-12-17 shared the two cores with other single-threaded jobs most of the time "
-              "(load average 1-2.5), so their wall times are those of one core with a neighbour.")
+RUNS = "2026-12-21"
+CONDITIONS = ("The runs of 2026-12-21 shared the two cores with one other single-threaded job (a long flume run), "
+              "so their wall times are those of one core with a neighbour.")
 READING = {
-    "hydrostatic": "Every option reaches 0.5-1.2 % at dx = 0.02 m (H/dx = 25). Below that riemann+CSPM keeps "
-                   "converging (0.20 % with the cubic spline, 0.38 % with Wendland at dx = 0.01 m) and riemann/cubic "
-                   "reaches 0.29 %; the defaults (riemann/Wendland, h = 2 dx) and the classic runs level off at "
-                   "0.5-0.6 %. For 1 % the cheapest is riemann/cubic or riemann/Wendland at dx = 0.02 m (21 s). The "
-                   "largest speed after start-up: 1.2 % of √(gH) with the defaults at dx = 0.02 m and 0.66 % at "
-                   "0.01 m, 0.2-0.5 % for classic/Wendland, 3-6 % with CSPM.",
-    "dam_break": "The front against Martin & Moyce is closest at the coarse levels (4-8 % RMS at dx = 0.02-0.04 m "
-                 "for every option) and then moves ahead of the experiment as dx falls (12-15 % at dx = 0.005 m, "
-                 "as PySPH's WCSPH does: references.md §3). The front speed, which the scheme converges in, is "
-                 "within 1.2 % of the experiment's with the defaults at dx = 0.01 and 0.005 m, 3.4 % for "
-                 "riemann/cubic and 3.9-5.6 % for the classic scheme at 0.005 m. Riemann with CSPM goes unstable "
-                 "early (t = 0.15-0.24 s, a particle leaves the density band) at dx = 0.01 m with the cubic "
-                 "spline and at 0.005 m with both kernels.",
+    "hydrostatic": "The defaults (riemann/Wendland, h = 2 dx) reach 0.72 % at H/dx = 10 and level off at 0.5-0.6 % "
+                   "below (0.53 % at H/dx = 40). riemann/cubic is the closest (0.08 % at H/dx = 10, 0.02 % at 20, "
+                   "0.17 % at 40); with CSPM the error falls at first order, from 5-9 % at H/dx = 5 to 0.4-0.65 % at "
+                   "40; the classic scheme stays at 0.3-0.5 % (cubic) and falls from 2 % to 0.6 % (Wendland). For "
+                   "1 % the cheapest is classic/cubic at dx = 0.1 m (0.15 s). The largest speed after start-up: "
+                   "0.08-0.2 % of √(gH) with the defaults, 2-5 % with CSPM or the cubic spline.",
+    "dam_break": "The front against Martin & Moyce is closest at the coarse levels (4-8 % RMS at dx = 0.05-0.025 m "
+                 "for every option) and then runs ahead of the experiment as dx falls (11-14 % at dx = 0.00625 m, "
+                 "as PySPH's WCSPH does: references.md §3). The front speed converges: with the defaults it is "
+                 "1.1 % under the experiment's at dx = 0.0125 m and 0.8 % at 0.00625 m, riemann/cubic 0.7 % and "
+                 "the classic scheme 2.7-4.3 % at 0.00625 m. Riemann with CSPM goes unstable early (t = 0.15-0.29 s) "
+                 "at dx = 0.0125 m with the cubic spline and at 0.00625 m with both kernels.",
     "standing_wave": "This is the case where the options part most. dx = 0.1 m is refused by the scene checks "
-                     "(H/dx = 0.4). The defaults (riemann/Wendland, β_min = 0) are within 8.8 % at d/dx = 4, "
-                     "0.15 % at d/dx = 8 and 3.4 % at d/dx = 16 (node 0.26 H, second order alone leaving about "
-                     "0.25 H), the closest at every level; classic/Wendland reaches 4.6 % at d/dx = 16, the cubic "
-                     "spline without CSPM 10-15 %. With CSPM riemann/cubic goes unstable at every level and "
-                     "riemann+CSPM/Wendland is 11 % off at d/dx = 16: CSPM without dissipation lets the particles "
-                     "crowd (docs/wavemaker.md).",
-    "floating_box": "Without CSPM every option floats the box 13-15 % too high at dx ≤ 0.025 m (the draft "
-                    "0.042-0.044 m against 0.05 m), the same for both kernels and both schemes and not falling "
-                    "from 0.025 to 0.0125 m; with CSPM the draft is within 1.3-1.5 % at dx = 0.025 m and 3.3 % at "
-                    "0.0125 m (Wendland; riemann+CSPM/cubic goes unstable there). The coarse levels (a box one or "
-                    "two particles high) are chance. This is the floating-body limit of the defaults that "
-                    "docs/fluid.md states.",
+                     "(H/dx = 0.4). The defaults (riemann/Wendland, β_min = 0) are within 9.4 % at d/dx = 4, "
+                     "6.4 % at d/dx = 8 and 3.9 % at d/dx = 16 (node 0.255 H, second order alone leaving about "
+                     "0.25 H), the closest at every level; classic/Wendland reaches 5.1 % at d/dx = 16, the cubic "
+                     "spline without CSPM 11-15 %. With CSPM riemann/cubic goes unstable at every level and "
+                     "riemann+CSPM/Wendland at d/dx = 8 and 16: CSPM without dissipation lets the particles crowd "
+                     "(docs/wavemaker.md). On the defaults of 2026-12-17 (before the gated shift and the settled "
+                     "start) the defaults' row read 8.8 %, 0.15 % and 3.4 %; what moved the middle level was not "
+                     "looked into.",
+    "floating_box": "Released 3 cm short of its draft, the box stays high: without CSPM every option leaves its "
+                    "draft 16-21 % short at dx ≤ 0.025 m (the defaults 20 % at 0.025 m and 17 % at 0.0125 m), "
+                    "the same for both kernels and both schemes. With CSPM it is within 0.7 % (cubic) and 1.8 % "
+                    "(Wendland) at dx = 0.025 m and 6.3 % at 0.0125 m (Wendland; riemann+CSPM/cubic goes unstable "
+                    "there). Released at its draft (tests/coupling/test_coupled.py) the defaults keep it within "
+                    "1.1 % at dx = 0.0125 m and 4.4 % at 0.025 m: the box does not sink to its draft from above it "
+                    "within the 2.5 s. The coarse levels (a box one or two particles high) are chance. Until "
+                    "2026-12-17 the draft was read from the surface probes, which sit about 0.45 dx under the top "
+                    "particles; it is now the level from the water's volume.",
     "dem_restitution": "The restitution of the no-tension law is met to 0.28 % at the DEM's own step (a tenth of "
-                       "the contact time, docs/solids.md) and to 0.04-0.14 % at its halves; the cost is a few ms "
+                       "the contact time, docs/solids.md) and to 0.03-0.002 % at its halves; the cost is a few ms "
                        "either way: the default step is enough.",
-    "dem_sliding": "Coulomb sliding is exact to round-off at every step (pybullet's friction cone): nothing to "
-                   "converge; the default step is enough.",
+    "dem_sliding": "The sliding block's acceleration is within 0.38 % of Coulomb's at the DEM's own step and 0.1 % "
+                   "at a sixteenth of it (the fit of a parabola to the distance travelled); the default step is "
+                   "enough.",
 }
 
 
@@ -306,8 +321,9 @@ CASES = {
                           "0.25 H (tests/fluid/test_absorption.py). Riemann runs keep the flume's β_min = 0."),
     "floating_box": Case(floating_box, [0.1, 0.05, 0.025, 0.0125], OPTIONS,
                          "|draft/((ρ_b/ρ_w) h) − 1|, 1.5 ≤ t ≤ 2.5 s", "max |θ| (rad)",
-                         "Draft: the mean surface of the gauges at x = 0.2 and 0.8 m less the box's bottom; the box is "
-                         "released 2 cm deep, 3 cm short of its draft, and heaves while the sloshing decays."),
+                         "Draft: the still-water level from the water's volume (the surface probes read about 0.45 dx "
+                         "under the top particles) less the box's bottom; the box is released 2 cm deep, 3 cm short of "
+                         "its draft, and heaves while the sloshing decays."),
     "dem_restitution": Case(dem_restitution, [1, 2, 4, 8, 16], [DEM_OPTION],
                             "|e/e_law − 1|, e_law = 0.5", "e measured",
                             "e_law is the restitution of the no-tension spring-dashpot law (solids/contact.py); the "
