@@ -22,8 +22,11 @@ def threads_used(paths, told=0) -> str:
     for path in paths:
         with h5py.File(path) as f:
             recorded = np.atleast_1d(f.attrs.get("numba_threads", []))
-        if recorded.size == 0 and not told:
+        if recorded.size:
+            counts.update(int(n) for n in recorded)
+        elif told:
+            counts.add(told)
+        else:
             return "unrecorded numba threads"
-        counts.update(int(n) for n in recorded) if recorded.size else counts.add(told)
     lo, hi = min(counts), max(counts)
     return f"{lo}-{hi} numba threads" if lo != hi else f"{lo} numba thread" + ("s" if lo > 1 else "")
