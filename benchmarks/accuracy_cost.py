@@ -259,8 +259,8 @@ class Case:
     level: str = "dx (m)"
 
 
-# What the runs of 2026-12-17 show, case by case (written from their table: rewrite it when
-# the numbers change), and how they were run.
+# What the runs of RUNS show, case by case (written from their table: rewrite it when the
+# numbers change), and how they were run.
 RUNS = "2026-12-21"
 CONDITIONS = ("The runs of 2026-12-21 shared the two cores with one other single-threaded job (a long flume run), "
               "so their wall times are those of one core with a neighbour.")

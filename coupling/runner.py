@@ -205,8 +205,10 @@ def _loop(sim, scene, out_path, progress, every, saved, observe):
     frame_dt = o["dt"] or t_end / 20
     out = Output(out_path, to_toml(scene), __version__, sim.probes, sim.body_names,
                  coupled=sim.coupler is not None, lengths=saved and saved["output"])
-    if "numba" in sys.modules:                 # a run with a fluid (a DEM-only run does not load numba)
-        out.record_threads(sys.modules["numba"].get_num_threads())
+    if sim.fluid is not None:                  # a DEM-only run loads no numba
+        import numba
+
+        out.record_threads(numba.get_num_threads())
     with _Interrupt() as stop:
         if saved is None:
             print(f"sphdem {__version__}: {scene['run']['name']}: {sim.summary()}", file=sys.stderr)
