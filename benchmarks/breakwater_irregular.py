@@ -7,6 +7,9 @@ exceedance (p2%, p0.1% of the impact events) and each block's displacement over 
     python benchmarks/breakwater_irregular.py --threads 1          # the case as it stands
     python benchmarks/breakwater_irregular.py --set fluid.dx=0.02 --set run.t_end=60   # a coarse look
     python benchmarks/breakwater_irregular.py --report OUT.h5      # reports on an existing run
+
+The page's generated part is rewritten; what an existing page holds from its "## Reading"
+heading on (the hand-written reading of the run) is kept below it.
 """
 import argparse
 import datetime
@@ -24,6 +27,7 @@ import numpy as np  # noqa: E402
 
 from breakwater import run_case  # noqa: E402  (benchmarks/breakwater.py)
 from machine import threads_used  # noqa: E402
+from results_file import write_keeping_reading  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
 from coupling.spectra import incident_reflected  # noqa: E402
 from coupling.summary import summarize  # noqa: E402
@@ -98,7 +102,7 @@ def report(h5, threads=0, t0=None):
             final = np.hypot(b["final_x_m"] - x0, b["final_z_m"] - z0)
             lines.append(f"| {n} | {1e3 * b['displacement_m']:.2f} | {1e3 * final:.2f} | {b['rotation_deg']:.2f} | "
                          f"{b['fluid_force_N_per_m']:.1f} |")
-    (OUT / "breakwater_irregular.md").write_text("\n".join(lines) + "\n")
+    write_keeping_reading(OUT / "breakwater_irregular.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 
 
