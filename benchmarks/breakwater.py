@@ -179,8 +179,12 @@ def report(h5, threads=0, page="breakwater"):
         fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
         lines += ["## Blocks (the paper left block forces and motion to future work)", "",
                   f"![blocks]({page}_blocks.png)", "",
-                  "| block | largest displacement (mm) | largest rotation (deg) | largest fluid force (N/m) |",
-                  "|---|---|---|---|"]
+                  "Largest displacement and rotation from the start, what the block had settled under gravity "
+                  "when the first waves can reach it (t_waves = (x − x_paddle)/√(g d), docs/output.md) and its "
+                  "motion under the waves from that pose.", "",
+                  "| block | largest displacement (mm) | largest rotation (deg) | settled by t_waves (mm) | "
+                  "under the waves: largest displacement (mm) | largest rotation (deg) | largest fluid force (N/m) |",
+                  "|---|---|---|---|---|---|---|"]
         blocks = summarize(h5)["bodies"]
         for n in names:
             b = f["bodies"][n]
@@ -188,7 +192,8 @@ def report(h5, threads=0, page="breakwater"):
             axes[1].plot(b["t"][:], np.hypot(b["fluid_fx"][:], b["fluid_fz"][:]), lw=0.7)
             s = blocks[n]
             lines.append(f"| {n} | {1e3 * s['displacement_m']:.2f} | {s['rotation_deg']:.2f} | "
-                         f"{s['fluid_force_N_per_m']:.1f} |")
+                         f"{1e3 * s['settling_m']:.2f} | {1e3 * s['wave_displacement_m']:.2f} | "
+                         f"{s['wave_rotation_deg']:.2f} | {s['fluid_force_N_per_m']:.1f} |")
         axes[0].set_ylabel("displacement (mm)")
         axes[1].set_ylabel("|fluid force| (N/m)")
         axes[1].set_xlabel("t (s)")

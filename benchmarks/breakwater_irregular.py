@@ -94,14 +94,15 @@ def report(h5, threads=0, t0=None):
         lines.append(f"| {n} | {p['z_m']:.2f} | {p['events']} | {p['p2_Pa'] / 1e3:.2f} | {p['p01_Pa'] / 1e3:.2f} | "
                      f"{p['peak_Pa'] / 1e3:.2f} |")
     lines += ["", "## Blocks over the storm", "",
-              "| block | largest displacement (mm) | final displacement (mm) | largest rotation (deg) | "
-              "largest fluid force (N/m) |", "|---|---|---|---|---|"]
-    with h5py.File(h5) as f:
-        for n, b in s["bodies"].items():
-            x0, z0 = f[f"bodies/{n}/x"][0], f[f"bodies/{n}/z"][0]
-            final = np.hypot(b["final_x_m"] - x0, b["final_z_m"] - z0)
-            lines.append(f"| {n} | {1e3 * b['displacement_m']:.2f} | {1e3 * final:.2f} | {b['rotation_deg']:.2f} | "
-                         f"{b['fluid_force_N_per_m']:.1f} |")
+              "Each block's motion from its pose when the first waves can reach it, t_waves = "
+              "(x − x_paddle)/√(g d) (docs/output.md), beside what it had settled under gravity by then.", "",
+              "| block | t_waves (s) | settled before (mm) | largest displacement (mm) | final displacement (mm) | "
+              "largest rotation (deg) | largest fluid force (N/m) |", "|---|---|---|---|---|---|---|"]
+    for n, b in s["bodies"].items():
+        lines.append(f"| {n} | {b['t_waves_s']:.1f} | {1e3 * b['settling_m']:.2f} | "
+                     f"{1e3 * b['wave_displacement_m']:.2f} | {1e3 * b['final_wave_displacement_m']:.2f} | "
+                     f"{b['wave_rotation_deg']:.2f} | "
+                     f"{b['fluid_force_N_per_m']:.1f} |")
     write_keeping_reading(OUT / "breakwater_irregular.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -6,8 +6,9 @@ of gauges the incident and reflected Hm0 and the reflection coefficient; at each
 probe the largest peak, the mean, the median of the per-wave peaks and of the per-wave
 impulses ∫ p dt over each wave period (under a sea also the pressure exceeded by 2 % and 0.1 %
 of its events); at each force probe the same of its force per metre; at each front probe
-the furthest front; each block's largest displacement, rotation and fluid force; and the
-run's steps, wall time and particle counts. SI units; the key of every number names its unit.
+the furthest front; each block's largest displacement, rotation and fluid force, from its start
+and from its pose when the first waves can reach it; and the run's steps, wall time and
+particle counts. SI units; the key of every number names its unit.
 
 Waves are counted from when they are established at the instrument: in a scene with a
 wavemaker the window at x starts at t0(x) = t_ramp + (x − x_paddle)/c_g + T, the paddle's
@@ -87,6 +88,16 @@ class Windows:
         if self.wave is None or x is None or not math.isfinite(x):
             return 0.0
         return self.ramp + max(x - self.x_paddle, 0.0) / self.wave.cg + self.wave.T
+
+    def arrival(self, x):
+        """When the first waves can reach x (s): the override, or the travel from the paddle
+        at the shallow-water speed √(g d), the fastest a linear wave goes (0 without a
+        wavemaker)."""
+        if self.t0 is not None:
+            return self.t0
+        if self.wave is None:
+            return 0.0
+        return max(x - self.x_paddle, 0.0) / math.sqrt(self.wave.g * self.wave.depth)
 
 
 def running_mean(p, samples):
@@ -200,12 +211,24 @@ def _front(g):
             "final_m": float(v[-1]) if v.size else math.nan}
 
 
+def block_motion(t, x, z, theta, t_waves):
+    """A block's motion from its start and from its pose when the first waves can reach it
+    (the first sample at or after ``t_waves``): blocks laid on a slope settle under gravity
+    before the waves come, and what the waves do is the motion from the settled pose."""
+    d = np.hypot(x - x[0], z - z[0])
+    k = min(int(np.searchsorted(t, t_waves)), t.size - 1)
+    dw = np.hypot(x[k:] - x[k], z[k:] - z[k])
+    return {"displacement_m": float(d.max()), "rotation_deg": float(np.degrees(np.abs(theta - theta[0])).max()),
+            "final_x_m": float(x[-1]), "final_z_m": float(z[-1]), "final_theta_deg": float(np.degrees(theta[-1])),
+            "t_waves_s": float(t[k]), "settling_m": float(d[k]), "wave_displacement_m": float(dw.max()),
+            "final_wave_displacement_m": float(dw[-1]),
+            "wave_rotation_deg": float(np.degrees(np.abs(theta[k:] - theta[k])).max())}
+
+
 def _body(b, windows):
     t = b["t"][:]
     x, z, theta = b["x"][:], b["z"][:], b["theta"][:]
-    d = np.hypot(x - x[0], z - z[0])
-    out = {"displacement_m": float(d.max()), "rotation_deg": float(np.degrees(np.abs(theta - theta[0])).max()),
-           "final_x_m": float(x[-1]), "final_z_m": float(z[-1]), "final_theta_deg": float(np.degrees(theta[-1]))}
+    out = block_motion(t, x, z, theta, windows.arrival(float(x[0])))
     if "fluid_fx" in b:
         fx, fz = b["fluid_fx"][:], b["fluid_fz"][:]
         late = t >= windows.start(float(x[0]))
@@ -314,4 +337,9 @@ def to_text(summary) -> str:
             force = (f"  largest fluid force {b['fluid_force_N_per_m']:8.2f} N/m" if "fluid_force_N_per_m" in b else "")
             lines.append(f"  {n:>10s}  largest displacement {1e3 * b['displacement_m']:8.2f} mm  "
                          f"rotation {b['rotation_deg']:7.2f} deg{force}")
+            if b["t_waves_s"] > 0:
+                lines.append(f"  {'':>10s}  settled {1e3 * b['settling_m']:.2f} mm by t = {b['t_waves_s']:.1f} s, "
+                             f"then under the waves largest displacement {1e3 * b['wave_displacement_m']:.2f} mm, "
+                             f"final {1e3 * b['final_wave_displacement_m']:.2f} mm, "
+                             f"rotation {b['wave_rotation_deg']:.2f} deg")
     return "\n".join(lines)

@@ -1,16 +1,19 @@
 """`sphdem summary` and `sphdem plot` on a coupled run: cases/floating_box.toml at dx = 0.04 m
 for its 3 s (a box of density 500 kg/m³, 0.2 m × 0.1 m, released 3 cm above its floating
 position); and both refuse a file that is not a sphdem output. The summary of a wave flume
-is tested on the progressive-wave run (tests/fluid/test_wave_flume.py)."""
+is tested on the progressive-wave run (tests/fluid/test_wave_flume.py); a block's motion
+under waves on a trajectory made for it."""
 import csv
 import io
 import json
 from pathlib import Path
 
 import h5py
+import numpy as np
 import pytest
 
 from coupling.cli import main
+from coupling.summary import block_motion
 
 CASE = Path(__file__).parents[2] / "cases" / "floating_box.toml"
 RHO_BOX, WIDTH, HEIGHT, G = 500.0, 0.2, 0.1, 9.81
@@ -79,3 +82,25 @@ def test_a_file_that_is_not_a_sphdem_output_is_refused(tmp_path, capsys, command
         assert main([command, str(path)]) == 2
         err = capsys.readouterr().err
         assert str(path) in err and what in err and "Traceback" not in err, err
+
+
+def test_block_motion_counts_the_waves_from_the_settled_pose():
+    """A block laid on the slope that settles 3 mm (and turns 2°) in its first 0.2 s, rests,
+    and from t = 4 s rocks 1 mm and 0.5° about its settled pose, ending 0.4 mm off it: from
+    the start its largest displacement is about 4 mm, but the waves moved it 1 mm."""
+    t = np.linspace(0.0, 10.0, 10001)
+    slide = 0.003 * np.minimum(t / 0.2, 1.0)                       # along the slope 1:1.75
+    rock = np.where(t >= 4.0, 0.001 * np.sin(2 * np.pi * (t - 4.0) / 1.2), 0.0)
+    rock[-1] = 0.0004
+    along = slide + rock
+    ex, ez = -1.75 / np.hypot(1.75, 1.0), -1.0 / np.hypot(1.75, 1.0)
+    x, z = 8.0 + along * ex, -0.2 + along * ez
+    theta = np.radians(2.0 * np.minimum(t / 0.2, 1.0) + 0.5 * np.where(t >= 4.0, np.sin(2 * np.pi * (t - 4.0)), 0.0))
+    m = block_motion(t, x, z, theta, t_waves=3.8)
+    assert m["t_waves_s"] == pytest.approx(3.8)
+    assert m["settling_m"] == pytest.approx(0.003, abs=1e-9)
+    assert m["wave_displacement_m"] == pytest.approx(0.001, rel=1e-4)
+    assert m["final_wave_displacement_m"] == pytest.approx(0.0004, abs=1e-9)
+    assert m["wave_rotation_deg"] == pytest.approx(0.5, rel=1e-4)
+    assert m["displacement_m"] == pytest.approx(0.004, rel=1e-4)
+    assert m["rotation_deg"] == pytest.approx(2.5, rel=1e-4)
