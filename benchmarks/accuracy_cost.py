@@ -284,8 +284,10 @@ READING = {
                      "spline without CSPM 11-15 %. With CSPM riemann/cubic goes unstable at every level and "
                      "riemann+CSPM/Wendland at d/dx = 8 and 16: CSPM without dissipation lets the particles crowd "
                      "(docs/wavemaker.md). On the defaults of 2026-12-17 (before the gated shift and the settled "
-                     "start) the defaults' row read 8.8 %, 0.15 % and 3.4 %; what moved the middle level was not "
-                     "looked into.",
+                     "start) the defaults' row read 8.8 %, 0.15 % and 3.4 %. Signed, those were -8.8 % and +0.15 %: "
+                     "the antinode rose through 2H between d/dx = 4 and 8. The present defaults are high at every "
+                     "level, +9.4, +6.4 and +3.9 %, and converge from above (the paper's flume at H/dx = 8: "
+                     "+1 to +2 %, docs/validation/standing_wave.md).",
     "floating_box": "Released 3 cm short of its draft, the box stays high: without CSPM every option leaves its "
                     "draft 16-21 % short at dx ≤ 0.025 m (the defaults 20 % at 0.025 m and 17 % at 0.0125 m), "
                     "the same for both kernels and both schemes. With CSPM it is within 0.7 % (cubic) and 1.8 % "
