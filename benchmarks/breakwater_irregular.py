@@ -87,7 +87,8 @@ def report(h5, threads=0, t0=None):
                      f"{g['Tm10_s']:.3f} | {g['H13_m']:.4f} | {g['Hmax_m']:.4f} | {g['waves']} |")
     lines += ["", "## Crown-wall pressures", "",
               "Events: the pressure's local maxima above zero at least Tp/2 apart; p2% and p0.1% are exceeded by "
-              "2 % and 0.1 % of them.", "",
+              "2 % and 0.1 % of them. Under 1000 events p0.1% lies between the two largest (the quantile "
+              "interpolates between ranked events), so it says no more than the largest does.", "",
               "| point | z (m) | events | p2% (kPa) | p0.1% (kPa) | largest (kPa) |", "|---|---|---|---|---|---|"]
     for n in CROWN:
         p = s["pressures"][n]
