@@ -2,7 +2,8 @@
 Tp = 1.2 s, 400 s), then docs/validation/breakwater_irregular.md: the incident and reflected
 spectra at the toe (Mansard & Funke, the gauge array "toe") beside the target, the incident
 Hm0 and the reflection coefficient, the sea state at each gauge, the crown-wall pressures'
-exceedance (p2%, p0.1% of the impact events) and each block's displacement over the storm.
+exceedance (p2%, p0.1% of the impact events) and each block's displacement over the storm,
+with figures of the spectra, of the crown-wall events' exceedance and of the blocks' motion.
 
     python benchmarks/breakwater_irregular.py --threads 1          # the case as it stands
     python benchmarks/breakwater_irregular.py --set fluid.dx=0.02 --set run.t_end=60   # a coarse look
@@ -30,7 +31,7 @@ from machine import threads_used  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
 from coupling.spectra import incident_reflected  # noqa: E402
-from coupling.summary import summarize  # noqa: E402
+from coupling.summary import event_peaks, summarize  # noqa: E402
 from fluid.sea import spectrum  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,8 +40,43 @@ OUT = ROOT / "docs" / "validation"
 CROWN = ("p8", "p9", "p10")
 
 
+def crown_and_blocks(h5, s, tp, path):
+    """The figure of the crown-wall events' exceedance (each point's event peaks against the
+    share of events exceeding them) and of each block's displacement from its settled pose."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
+    with h5py.File(h5) as f:
+        for n in CROWN:
+            t, p = f[f"probes/{n}/t"][:], f[f"probes/{n}/value"][:]
+            late = t >= s["pressures"][n]["t0_s"]
+            if late.sum() < 3:
+                continue
+            events = np.sort(event_peaks(p[late], float(np.median(np.diff(t))), tp))[::-1]
+            share = np.arange(1, events.size + 1) / (events.size + 1)
+            ax.semilogx(share, events / 1e3, ".-", ms=3, lw=0.7, label=f"{n} ({events.size} events)")
+        for n, b in s["bodies"].items():
+            g = f[f"bodies/{n}"]
+            t, x, z = g["t"][:], g["x"][:], g["z"][:]
+            k = min(int(np.searchsorted(t, b["t_waves_s"])), t.size - 1)
+            bx.plot(t[k:], 1e3 * np.hypot(x[k:] - x[k], z[k:] - z[k]), lw=0.6, label=n)
+    ax.axvline(0.02, color="0.5", lw=0.8, ls="--")
+    ax.invert_xaxis()
+    ax.set_xlabel("share of events exceeding")
+    ax.set_ylabel("event peak (kPa)")
+    ax.set_title("crown-wall pressure events (dashed: 2 %)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    bx.set_xlabel("t (s)")
+    bx.set_ylabel("displacement from the settled pose (mm)")
+    bx.set_title("blocks from t_waves", fontsize=9)
+    bx.legend(fontsize=6, ncol=2)
+    bx.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def report(h5, threads=0, t0=None):
-    """Write docs/validation/breakwater_irregular.md and its figure from the output ``h5``;
+    """Write docs/validation/breakwater_irregular.md and its figures from the output ``h5``;
     ``t0``: start every window there (default: when the sea is established at each probe)."""
     s = summarize(h5, t0)
     with h5py.File(h5) as f:
@@ -89,11 +125,13 @@ def report(h5, threads=0, t0=None):
               "Events: the pressure's local maxima above zero at least Tp/2 apart; p2% and p0.1% are exceeded by "
               "2 % and 0.1 % of them. Under 1000 events p0.1% lies between the two largest (the quantile "
               "interpolates between ranked events), so it says no more than the largest does.", "",
+              "![crown wall and blocks](breakwater_irregular_crown_blocks.png)", "",
               "| point | z (m) | events | p2% (kPa) | p0.1% (kPa) | largest (kPa) |", "|---|---|---|---|---|---|"]
     for n in CROWN:
         p = s["pressures"][n]
         lines.append(f"| {n} | {p['z_m']:.2f} | {p['events']} | {p['p2_Pa'] / 1e3:.2f} | {p['p01_Pa'] / 1e3:.2f} | "
                      f"{p['peak_Pa'] / 1e3:.2f} |")
+    crown_and_blocks(h5, s, wm["Tp"], OUT / "breakwater_irregular_crown_blocks.png")
     lines += ["", "## Blocks over the storm", "",
               "Each block's motion from its pose when the first waves can reach it, t_waves = "
               "(x − x_paddle)/√(g d) (docs/output.md), beside what it had settled under gravity by then.", "",
