@@ -338,8 +338,8 @@ def to_text(summary) -> str:
             lines.append(f"  {n:>10s}  largest displacement {1e3 * b['displacement_m']:8.2f} mm  "
                          f"rotation {b['rotation_deg']:7.2f} deg{force}")
             if b["t_waves_s"] > 0:
-                lines.append(f"  {'':>10s}  settled {1e3 * b['settling_m']:.2f} mm by t = {b['t_waves_s']:.1f} s, "
-                             f"then under the waves largest displacement {1e3 * b['wave_displacement_m']:.2f} mm, "
-                             f"final {1e3 * b['final_wave_displacement_m']:.2f} mm, "
-                             f"rotation {b['wave_rotation_deg']:.2f} deg")
+                lines.append(f"  {'':>10s}  from its pose at t = {b['t_waves_s']:.1f} s (having moved "
+                             f"{1e3 * b['settling_m']:.2f} mm by then): largest displacement "
+                             f"{1e3 * b['wave_displacement_m']:.2f} mm, final "
+                             f"{1e3 * b['final_wave_displacement_m']:.2f} mm, rotation {b['wave_rotation_deg']:.2f} deg")
     return "\n".join(lines)
