@@ -11,9 +11,10 @@ travel slower than the record waits for: at the far gauges they are in it only i
 that column reads low there). Outside the band (below f_min, above f_max): the record's rms
 beside that of the sea's bound second-order waves at the gauge (fluid/second_order.py), which a
 paddle of order 2 makes and one of order 1 makes together with free waves, and the record's
-gain on them (1 at 0° where it holds them and nothing correlated with them). Writes
-docs/validation/storm_sea.md (its text from the "## Reading" heading on is hand-written and
-kept) and storm_sea.png.
+gain on them (1 at 0° where it holds them and nothing correlated with them). At 0.5 m, the
+record against the linear target's surface by the height of the target's envelope (where the
+missing energy is). Writes docs/validation/storm_sea.md (its text from the "## Reading"
+heading on is hand-written and kept), storm_sea.png and storm_sea_records.png.
 
     python benchmarks/storm_sea.py                        # dx = 0.02 m, both heights, gauges to 6 m
     python benchmarks/storm_sea.py --dx 0.01 --to 3 --hm0 0.14 --threads 1
@@ -124,6 +125,53 @@ def outside_the_band(t, eta, t0, sea, bound, dt=0.002):
     return out
 
 
+ENVELOPE_BANDS = (0.0, 0.25, 0.5, 0.75, 0.9, 1.0)   # quantiles of the target's envelope
+
+
+def by_envelope(h5, x=0.5, dt=0.002):
+    """The record at the gauge ``x`` m from the paddle beside the linear target's surface there
+    (fluid/sea.py Sea.elevation): over the quantile bands ENVELOPE_BANDS of the target's
+    envelope |η + i H(η)| (Hilbert; exact over the record, one repeat period), the measured
+    envelope's mean over the target's and the share of the target's energy Σ a² missing in the
+    band. Also returns (t, measured, target) over the record for the figure."""
+    from scipy.signal import hilbert
+
+    with h5py.File(h5) as f:
+        scene = tomllib.loads(f.attrs["scene"])
+    wm, g = scene["wavemaker"], scene["run"]["gravity"]
+    sea = sea_of(wm, scene["run"]["t_end"], g)
+    name = next(p["name"] for p in scene["probe"] if abs(p["x"] - x) < 1e-9)
+    t, eta = read_gauges(h5)[name]
+    times = window_start(x, g) + np.arange(0.0, RECORD, dt)
+    measured = np.interp(times, t, eta)
+    measured -= measured.mean()
+    target = np.array([sea.elevation(ti, x) for ti in times])
+    em, et = np.abs(hilbert(measured)), np.abs(hilbert(target))
+    edges = np.quantile(et, ENVELOPE_BANDS)
+    bands = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        b = (et >= lo) & (et <= hi)
+        bands.append((np.mean(em[b]) / np.mean(et[b]), (np.sum(et[b] ** 2) - np.sum(em[b] ** 2)) / np.sum(et ** 2),
+                      lo, hi))
+    return bands, (times, measured, target)
+
+
+def group_figure(h5, path, xs=(0.5, 1.0, 1.5)):
+    """The record at the gauges ``xs`` beside the linear target's surface."""
+    fig, axes = plt.subplots(len(xs), 1, figsize=(10, 2.2 * len(xs)), sharex=True)
+    for ax, x in zip(axes, xs):
+        _, (t, measured, target) = by_envelope(h5, x)
+        ax.plot(t, target, "k", lw=1, label="linear target")
+        ax.plot(t, measured, "tab:blue", lw=1, label="measured (mean removed)")
+        ax.set_ylabel(f"η at {x:g} m (m)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="upper left")
+    axes[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
 def title(r):
     """A run's heading: its height, spacing, and the paddle's absorption and order where not the defaults."""
     return (f"Hm0 = {r['hm0']:g} m (Hm0/d = {r['hm0'] / D:.3g}), dx = {r['dx']:g} m"
@@ -166,6 +214,19 @@ def report(runs, threads=0, walls=None):
             lines.append(f"| {x:.2f} | {hm:.4f} | {ratio:.3f} | " + " | ".join(f"{b:.2f}" for b in bands) + " | "
                          + " | ".join(f"{m:.2f} ({b:.2f}), {g:.2f} at {ph:.0f}°" for m, b, g, ph in outside) + " |")
         lines.append("")
+    lines += ["## The record at 0.5 m by the height of the target's envelope", "",
+              "Over quantile bands of the linear target's envelope at 0.5 m: the measured envelope's mean over "
+              "the target's, and (in brackets) the share of the target's energy missing in the band; then the "
+              "band's envelope range.", "",
+              "| run | " + " | ".join(f"{lo:.0%}-{hi:.0%}" for lo, hi in zip(ENVELOPE_BANDS[:-1], ENVELOPE_BANDS[1:]))
+              + " |", "|---|" + "---|" * (len(ENVELOPE_BANDS) - 1)]
+    for h5, r in zip(runs, results):
+        bands, _ = by_envelope(h5)
+        lines.append(f"| {title(r)} | " + " | ".join(f"{ratio:.3f} ({lost:+.3f}), {lo:.3f}-{hi:.3f} m"
+                                                     for ratio, lost, lo, hi in bands) + " |")
+    group_figure(runs[0], OUT / "storm_sea_records.png")
+    lines += ["", f"The records of the first run ({title(results[0])}) beside the linear target:", "",
+              "![records](storm_sea_records.png)", ""]
     write_keeping_reading(OUT / "storm_sea.md", "\n".join(lines))
     print("\n".join(lines))
 
