@@ -31,7 +31,7 @@ from machine import threads_used  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
 from coupling.spectra import incident_reflected  # noqa: E402
-from coupling.summary import event_peaks, summarize  # noqa: E402
+from coupling.summary import displacement_from, event_peaks, summarize  # noqa: E402
 from fluid.sea import spectrum  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,9 +55,9 @@ def crown_and_blocks(h5, s, tp, path):
             ax.semilogx(share, events / 1e3, ".-", ms=3, lw=0.7, label=f"{n} ({events.size} events)")
         for n, b in s["bodies"].items():
             g = f[f"bodies/{n}"]
-            t, x, z = g["t"][:], g["x"][:], g["z"][:]
-            k = min(int(np.searchsorted(t, b["t_waves_s"])), t.size - 1)
-            bx.plot(t[k:], 1e3 * np.hypot(x[k:] - x[k], z[k:] - z[k]), lw=0.6, label=n)
+            t = g["t"][:]
+            k, d = displacement_from(t, g["x"][:], g["z"][:], b["t_waves_s"])
+            bx.plot(t[k:], 1e3 * d, lw=0.6, label=n)
     ax.axvline(0.02, color="0.5", lw=0.8, ls="--")
     ax.invert_xaxis()
     ax.set_xlabel("share of events exceeding")

@@ -128,14 +128,10 @@ def outside_the_band(t, eta, t0, sea, bound, dt=0.002):
 ENVELOPE_BANDS = (0.0, 0.25, 0.5, 0.75, 0.9, 1.0)   # quantiles of the target's envelope
 
 
-def by_envelope(h5, x=0.5, dt=0.002):
-    """The record at the gauge ``x`` m from the paddle beside the linear target's surface there
-    (fluid/sea.py Sea.elevation): over the quantile bands ENVELOPE_BANDS of the target's
-    envelope |η + i H(η)| (Hilbert; exact over the record, one repeat period), the measured
-    envelope's mean over the target's and the share of the target's energy Σ a² missing in the
-    band. Also returns (t, measured, target) over the record for the figure."""
-    from scipy.signal import hilbert
-
+def records(h5, x, dt=0.002):
+    """The record at the gauge ``x`` m from the paddle (mean removed) and the linear target's
+    surface there (fluid/sea.py Sea.elevation), over one repeat period from window_start(x):
+    (times, measured, target)."""
     with h5py.File(h5) as f:
         scene = tomllib.loads(f.attrs["scene"])
     wm, g = scene["wavemaker"], scene["run"]["gravity"]
@@ -144,8 +140,17 @@ def by_envelope(h5, x=0.5, dt=0.002):
     t, eta = read_gauges(h5)[name]
     times = window_start(x, g) + np.arange(0.0, RECORD, dt)
     measured = np.interp(times, t, eta)
-    measured -= measured.mean()
-    target = np.array([sea.elevation(ti, x) for ti in times])
+    return times, measured - measured.mean(), np.array([sea.elevation(ti, x) for ti in times])
+
+
+def by_envelope(h5, x=0.5):
+    """The record at ``x`` against the linear target's (``records``): over the quantile bands
+    ENVELOPE_BANDS of the target's envelope |η + i H(η)| (Hilbert; exact over the record, one
+    repeat period), the measured envelope's mean over the target's, the share of the target's
+    energy Σ a² missing in the band, and the band's envelope range (m)."""
+    from scipy.signal import hilbert
+
+    _, measured, target = records(h5, x)
     em, et = np.abs(hilbert(measured)), np.abs(hilbert(target))
     edges = np.quantile(et, ENVELOPE_BANDS)
     bands = []
@@ -153,14 +158,14 @@ def by_envelope(h5, x=0.5, dt=0.002):
         b = (et >= lo) & (et <= hi)
         bands.append((np.mean(em[b]) / np.mean(et[b]), (np.sum(et[b] ** 2) - np.sum(em[b] ** 2)) / np.sum(et ** 2),
                       lo, hi))
-    return bands, (times, measured, target)
+    return bands
 
 
 def group_figure(h5, path, xs=(0.5, 1.0, 1.5)):
     """The record at the gauges ``xs`` beside the linear target's surface."""
     fig, axes = plt.subplots(len(xs), 1, figsize=(10, 2.2 * len(xs)), sharex=True)
     for ax, x in zip(axes, xs):
-        _, (t, measured, target) = by_envelope(h5, x)
+        t, measured, target = records(h5, x)
         ax.plot(t, target, "k", lw=1, label="linear target")
         ax.plot(t, measured, "tab:blue", lw=1, label="measured (mean removed)")
         ax.set_ylabel(f"η at {x:g} m (m)")
@@ -221,7 +226,7 @@ def report(runs, threads=0, walls=None):
               "| run | " + " | ".join(f"{lo:.0%}-{hi:.0%}" for lo, hi in zip(ENVELOPE_BANDS[:-1], ENVELOPE_BANDS[1:]))
               + " |", "|---|" + "---|" * (len(ENVELOPE_BANDS) - 1)]
     for h5, r in zip(runs, results):
-        bands, _ = by_envelope(h5)
+        bands = by_envelope(h5)
         lines.append(f"| {title(r)} | " + " | ".join(f"{ratio:.3f} ({lost:+.3f}), {lo:.3f}-{hi:.3f} m"
                                                      for ratio, lost, lo, hi in bands) + " |")
     group_figure(runs[0], OUT / "storm_sea_records.png")

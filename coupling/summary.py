@@ -211,13 +211,19 @@ def _front(g):
             "final_m": float(v[-1]) if v.size else math.nan}
 
 
+def displacement_from(t, x, z, t_from):
+    """The index k of the first sample at or after ``t_from`` (the last if none) and the
+    displacement |r − r_k| of every sample from k on (m)."""
+    k = min(int(np.searchsorted(t, t_from)), t.size - 1)
+    return k, np.hypot(x[k:] - x[k], z[k:] - z[k])
+
+
 def block_motion(t, x, z, theta, t_waves):
     """A block's motion from its start and from its pose when the first waves can reach it
     (the first sample at or after ``t_waves``): blocks laid on a slope settle under gravity
     before the waves come, and what the waves do is the motion from the settled pose."""
     d = np.hypot(x - x[0], z - z[0])
-    k = min(int(np.searchsorted(t, t_waves)), t.size - 1)
-    dw = np.hypot(x[k:] - x[k], z[k:] - z[k])
+    k, dw = displacement_from(t, x, z, t_waves)
     return {"displacement_m": float(d.max()), "rotation_deg": float(np.degrees(np.abs(theta - theta[0])).max()),
             "final_x_m": float(x[-1]), "final_z_m": float(z[-1]), "final_theta_deg": float(np.degrees(theta[-1])),
             "t_waves_s": float(t[k]), "settling_m": float(d[k]), "wave_displacement_m": float(dw.max()),
