@@ -7,15 +7,29 @@ with figures of the spectra, of the crown-wall events' exceedance and of the blo
 
     python benchmarks/breakwater_irregular.py --threads 1          # the case as it stands
     python benchmarks/breakwater_irregular.py --set fluid.dx=0.02 --set run.t_end=60   # a coarse look
-    python benchmarks/breakwater_irregular.py --report OUT.h5      # reports on an existing run
+    python benchmarks/breakwater_irregular.py --report OUT.h5 ...  # reports on existing runs
+    python benchmarks/breakwater_irregular.py --report             # the page from the records kept
+
+Each run reported is reduced to a record of its realization of the sea (its seed), kept in
+benchmarks/results/breakwater_irregular/seedN.json: the run, the gauges' sea states, the toe's
+incident and reflected spectra, the crown-wall points' event peaks and each block's motion.
+The page pools every record kept: runs that differ only in the wavemaker's seed are
+realizations of one sea state, whose waves count together (each wave's m0 weighted by the
+records' lengths, the crown-wall events pooled before their quantiles), with each
+realization's blocks beside the others'. So a storm longer than one run's time is met by
+several shorter realizations, run side by side (`sphdem sweep cases/breakwater_irregular.toml
+--vary wavemaker.seed=2,3`) or one after another, on one machine or several.
 
 The page's generated part is rewritten; what an existing page holds from its "## Reading"
 heading on (the hand-written reading of the run) is kept below it.
 """
 import argparse
 import datetime
+import json
+import math
 import os
 import platform
+import sys
 import tomllib
 from pathlib import Path
 
@@ -30,34 +44,120 @@ from breakwater import run_case  # noqa: E402  (benchmarks/breakwater.py)
 from machine import threads_used  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
-from coupling.spectra import incident_reflected  # noqa: E402
-from coupling.summary import displacement_from, event_peaks, summarize  # noqa: E402
+from coupling.spectra import incident_reflected, pooled  # noqa: E402
+from coupling.summary import displacement_from, exceedance, sea_events, summarize  # noqa: E402
 from fluid.sea import spectrum  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "breakwater_irregular.toml"
 OUT = ROOT / "docs" / "validation"
+RECORDS = ROOT / "benchmarks" / "results" / "breakwater_irregular"
 CROWN = ("p8", "p9", "p10")
+TRACE_BIN = 0.1       # s: a record keeps each block's largest displacement in bins this long
+FEW_HUNDRED = 200    # waves: the case is for a storm of a few hundred; under this the page calls itself a first look
 
 
-def crown_and_blocks(h5, s, tp, path):
-    """The figure of the crown-wall events' exceedance (each point's event peaks against the
-    share of events exceeding them) and of each block's displacement from its settled pose."""
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
+def differences(a, b, prefix=""):
+    """The dotted keys (section.key) whose values differ between two scene dicts."""
+    out = []
+    for k in sorted(set(a) | set(b)):
+        x, y = a.get(k), b.get(k)
+        if isinstance(x, dict) and isinstance(y, dict):
+            out += differences(x, y, f"{prefix}{k}.")
+        elif x != y:
+            out.append(f"{prefix}{k}")
+    return out
+
+
+def rounded(values, digits=5):
+    """A list of ``values`` to ``digits`` significant digits, for a record's JSON."""
+    return [float(f"{v:.{digits}g}") for v in np.asarray(values, float).ravel()]
+
+
+def trace(t, x, z, t_waves, bin_s=0.1):
+    """A block's displacement from its pose at ``t_waves`` as the largest in each ``bin_s``
+    (s) from there, the peaks kept for a record's figure: (the first bin's start, maxima)."""
+    k, d = displacement_from(t, x, z, t_waves)
+    bins = ((t[k:] - t[k]) // bin_s).astype(int)
+    top = np.zeros(bins.max() + 1 if bins.size else 0)
+    np.maximum.at(top, bins, d)
+    return float(t[k]), top
+
+
+def record(h5, threads=0, t0=None):
+    """The record of the run ``h5``'s realization (module docstring); ``t0``: start every
+    window there (default: when the sea is established at each probe)."""
+    s = summarize(h5, t0)
     with h5py.File(h5) as f:
+        text = str(f.attrs["scene"])
+        scene = tomllib.loads(text)
+        wm = scene["wavemaker"]
+        toe = s["arrays"]["toe"]
+        names = toe["gauges"].split(",")
+        series = [(f[f"probes/{n}/t"][:], f[f"probes/{n}/value"][:]) for n in names]
+        r = incident_reflected(series, [s["gauges"][n]["x_m"] for n in names], wm["depth"], toe["t0_s"],
+                               g=scene["run"]["gravity"])
+        crown = {}
         for n in CROWN:
             t, p = f[f"probes/{n}/t"][:], f[f"probes/{n}/value"][:]
-            late = t >= s["pressures"][n]["t0_s"]
-            if late.sum() < 3:
-                continue
-            events = np.sort(event_peaks(p[late], float(np.median(np.diff(t))), tp))[::-1]
-            share = np.arange(1, events.size + 1) / (events.size + 1)
-            ax.semilogx(share, events / 1e3, ".-", ms=3, lw=0.7, label=f"{n} ({events.size} events)")
+            crown[n] = {"z_m": s["pressures"][n]["z_m"], "t0_s": s["pressures"][n]["t0_s"],
+                        "events_Pa": rounded(sea_events(t, p, s["pressures"][n]["t0_s"], wm["Tp"]))}
+        bodies = {}
         for n, b in s["bodies"].items():
             g = f[f"bodies/{n}"]
-            t = g["t"][:]
-            k, d = displacement_from(t, g["x"][:], g["z"][:], b["t_waves_s"])
-            bx.plot(t[k:], 1e3 * d, lw=0.6, label=n)
+            t_first, d = trace(g["t"][:], g["x"][:], g["z"][:], b["t_waves_s"], TRACE_BIN)
+            bodies[n] = dict(b, trace_from_s=t_first, trace_bin_s=TRACE_BIN, trace_largest_m=rounded(d, 3))
+    width = max(1, r.f.size // 60)
+    smooth = np.ones(width) / width
+    return {"seed": wm.get("seed", 0), "scene": text, "date": str(datetime.date.today()),
+            "machine": f"{platform.node()} ({os.cpu_count()} cores)", "threads": threads_used([h5], threads),
+            "run": s["run"], "gauges": s["gauges"],
+            "toe": {"gauges": toe["gauges"], "t0_s": toe["t0_s"], "length_s": s["run"]["t_s"] - toe["t0_s"],
+                    "Hm0_incident_m": r.Hm0_incident, "Hm0_reflected_m": r.Hm0_reflected, "Kr": r.Kr,
+                    "f_Hz": rounded(r.f), "S_incident_smoothed": rounded(np.convolve(r.S_incident, smooth, "same")),
+                    "S_reflected_smoothed": rounded(np.convolve(r.S_reflected, smooth, "same"))},
+            "crown": crown, "bodies": bodies}
+
+
+def keep(rec):
+    """Write ``rec`` as RECORDS/seedN.json (replacing that seed's record)."""
+    RECORDS.mkdir(parents=True, exist_ok=True)
+    (RECORDS / f"seed{rec['seed']}.json").write_text(json.dumps(rec, separators=(",", ":")) + "\n")
+
+
+def kept():
+    """The records kept, checked to be realizations of one sea: the same scene but for
+    ``wavemaker.seed``. Exits naming the record and the keys that differ."""
+    paths = sorted(RECORDS.glob("seed*.json"), key=lambda q: int(q.stem[4:]))
+    if not paths:
+        sys.exit(f"breakwater_irregular: no records in {RECORDS}: report on a run first (--report OUT.h5)")
+    recs = [json.loads(q.read_text()) for q in paths]
+    first = tomllib.loads(recs[0]["scene"])
+    for q, rec in zip(paths[1:], recs[1:]):
+        differ = [k for k in differences(first, tomllib.loads(rec["scene"])) if k != "wavemaker.seed"]
+        if differ:
+            sys.exit(f"breakwater_irregular: {q} is not a realization of the sea of {paths[0]}: their scenes differ "
+                     f"in {', '.join(differ)}, not only in wavemaker.seed; delete the records of the other sea")
+    return recs
+
+
+def crown_and_blocks(recs, path):
+    """The figure of the crown-wall events' exceedance (each point's pooled event peaks
+    against the share of events exceeding them) and of each block's displacement from its
+    settled pose (the largest in each 0.1 s), one line style for each realization."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
+    for n in CROWN:
+        e = np.sort(np.concatenate([rec["crown"][n]["events_Pa"] for rec in recs]))[::-1]
+        if e.size:
+            share = np.arange(1, e.size + 1) / (e.size + 1)
+            ax.semilogx(share, e / 1e3, ".-", ms=3, lw=0.7, label=f"{n} ({e.size} events)")
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    styles = ("solid", "dashed", "dotted", "dashdot")
+    for j, rec in enumerate(recs):
+        for i, (n, b) in enumerate(rec["bodies"].items()):
+            d = 1e3 * np.array(b["trace_largest_m"])
+            bx.plot(b["trace_from_s"] + b["trace_bin_s"] * np.arange(d.size), d, lw=0.6, ls=styles[j % 4],
+                    color=colours[i % len(colours)], label=n if j == 0 else None)
     ax.axvline(0.02, color="0.5", lw=0.8, ls="--")
     ax.invert_xaxis()
     ax.set_xlabel("share of events exceeding")
@@ -67,7 +167,8 @@ def crown_and_blocks(h5, s, tp, path):
     ax.grid(alpha=0.3, which="both")
     bx.set_xlabel("t (s)")
     bx.set_ylabel("displacement from the settled pose (mm)")
-    bx.set_title("blocks from t_waves", fontsize=9)
+    bx.set_title("blocks from t_waves; " + ", ".join(f"seed {rec['seed']} {styles[j % 4]}"
+                                                    for j, rec in enumerate(recs)), fontsize=9)
     bx.legend(fontsize=6, ncol=2)
     bx.grid(alpha=0.3)
     fig.tight_layout()
@@ -75,90 +176,128 @@ def crown_and_blocks(h5, s, tp, path):
     plt.close(fig)
 
 
-def report(h5, threads=0, t0=None):
-    """Write docs/validation/breakwater_irregular.md and its figures from the output ``h5``;
-    ``t0``: start every window there (default: when the sea is established at each probe)."""
-    s = summarize(h5, t0)
-    with h5py.File(h5) as f:
-        scene = tomllib.loads(f.attrs["scene"])
-        wm, run = scene["wavemaker"], s["run"]
-        toe = s["arrays"]["toe"]
-        names = toe["gauges"].split(",")
-        x = [s["gauges"][n]["x_m"] for n in names]
-        series = [(f[f"probes/{n}/t"][:], f[f"probes/{n}/value"][:]) for n in names]
-        r = incident_reflected(series, x, wm["depth"], toe["t0_s"], g=scene["run"]["gravity"])
-    sea = sea_of(wm, scene["run"]["t_end"], scene["run"]["gravity"])
+def spectra_figure(recs, wm, path):
+    """The target spectrum beside each realization's incident and reflected spectra."""
     fig, ax = plt.subplots(figsize=(8, 4))
     f = np.linspace(0.2, 3.0, 600)
     ax.plot(f, spectrum(f, wm["Hm0"], wm["Tp"], wm["spectrum"], wm.get("gamma") or 1.0), "k", lw=1.5, label="target")
-    smooth = max(1, r.f.size // 60)
-    kernel = np.ones(smooth) / smooth
-    ax.plot(r.f, np.convolve(r.S_incident, kernel, "same"), lw=1, label="incident (measured)")
-    ax.plot(r.f, np.convolve(r.S_reflected, kernel, "same"), lw=1, label="reflected (measured)")
+    for rec in recs:
+        toe = rec["toe"]
+        ax.plot(toe["f_Hz"], toe["S_incident_smoothed"], lw=1, label=f"incident, seed {rec['seed']}")
+        ax.plot(toe["f_Hz"], toe["S_reflected_smoothed"], lw=1, label=f"reflected, seed {rec['seed']}")
     ax.set_xlabel("f (Hz)")
     ax.set_ylabel("S (m²/Hz)")
-    ax.set_title(f"toe array {toe['gauges']}, from t = {toe['t0_s']:.1f} s", fontsize=9)
+    ax.set_title(f"toe array {recs[0]['toe']['gauges']}, once the sea is established at its gauges", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(OUT / "breakwater_irregular_spectra.png", dpi=90)
+    fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def each(values, fmt):
+    """The realizations' values side by side: "0.37 / 0.41"."""
+    return " / ".join(format(v, fmt) for v in values)
+
+
+def report(recs):
+    """Write docs/validation/breakwater_irregular.md and its figures from the records
+    ``recs`` (module docstring)."""
+    scene = tomllib.loads(recs[0]["scene"])
+    wm = scene["wavemaker"]
+    names = recs[0]["toe"]["gauges"].split(",")
+    Hi, Hr, Kr = pooled(*([rec["toe"][k] for rec in recs] for k in ("Hm0_incident_m", "Hm0_reflected_m", "length_s")))
+    spectra_figure(recs, wm, OUT / "breakwater_irregular_spectra.png")
+    sea = sea_of(wm, scene["run"]["t_end"], scene["run"]["gravity"])
+    waves = sum(rec["gauges"][names[0]]["waves"] for rec in recs)
+    many = len(recs) > 1
     lines = ["# Breakwater under a JONSWAP sea", "",
-             f"`benchmarks/breakwater_irregular.py`, {datetime.date.today()}, {platform.node()} ({os.cpu_count()} "
-             f"cores). Case `cases/breakwater_irregular.toml` as run: dx = {scene['fluid']['dx']:g} m, "
-             f"simulated to t = {run['t_s']:.1f} s in {run['steps']} steps, {run['wall_s'] / 60:.1f} min of wall "
-             f"time ({threads_used([h5], threads)}), {run.get('fluid_particles', '?')} fluid particles. "
-             f"Target: {wm['spectrum']} Hm0 = {wm['Hm0']:g} m, Tp = {wm['Tp']:g} s, {sea.f.size} components over "
-             f"{sea.f_min:.3g}-{sea.f_max:.3g} Hz holding {sea.band_share:.1%} of the target's m0.", ""]
-    if run["t_s"] < scene["run"]["t_end"] - 1e-6 or run["t_s"] < 100 * wm["Tp"]:
-        lines += [f"This run covers {run['t_s'] / wm['Tp']:.0f} peak periods, not the storm of a few hundred waves "
-                  "the case is for: its statistics are a first look.", ""]
-    lines += ["## Incident and reflected waves at the toe", "", "![spectra](breakwater_irregular_spectra.png)", "",
-              f"Incident Hm0 = {toe['Hm0_incident_m']:.4f} m ({toe['Hm0_incident_m'] / wm['Hm0'] - 1:+.1%} of the "
-              f"target), reflected {toe['Hm0_reflected_m']:.4f} m: reflection coefficient Kr = {toe['Kr']:.3f}.", "",
-              "| gauge | x (m) | from t (s) | Hm0 (m) | Tp (s) | Tm-1,0 (s) | H1/3 (m) | Hmax (m) | waves |",
-              "|---|---|---|---|---|---|---|---|---|"]
-    for n, g in s["gauges"].items():
-        lines.append(f"| {n} | {g['x_m']:.2f} | {g['t0_s']:.1f} | {g['Hm0_m']:.4f} | {g['Tp_s']:.3f} | "
-                     f"{g['Tm10_s']:.3f} | {g['H13_m']:.4f} | {g['Hmax_m']:.4f} | {g['waves']} |")
+             f"`benchmarks/breakwater_irregular.py`, {datetime.date.today()}, from "
+             f"{'the record' if not many else f'the records of {len(recs)} realizations'} in "
+             f"`benchmarks/results/breakwater_irregular/`. Case `cases/breakwater_irregular.toml` as run: dx = "
+             f"{scene['fluid']['dx']:g} m, {recs[0]['run'].get('fluid_particles', '?')} fluid particles. Target: "
+             f"{wm['spectrum']} Hm0 = {wm['Hm0']:g} m, Tp = {wm['Tp']:g} s, {sea.f.size} components over "
+             f"{sea.f_min:.3g}-{sea.f_max:.3g} Hz holding {sea.band_share:.1%} of the target's m0, repeating after "
+             f"{scene['run']['t_end']:g} s.", "",
+             f"| seed | run on | simulated to t (s) | steps | wall time (min) | threads | waves at {names[0]} |",
+             "|---|---|---|---|---|---|---|"]
+    for rec in recs:
+        r = rec["run"]
+        lines.append(f"| {rec['seed']} | {rec['date']}, {rec['machine']} | {r['t_s']:.1f} | {r['steps']} | "
+                     f"{r['wall_s'] / 60:.1f} | {rec['threads']} | {rec['gauges'][names[0]]['waves']} |")
+    lines.append("")
+    partial = sum(rec["run"]["t_s"] < scene["run"]["t_end"] - 1e-6 for rec in recs)
+    if partial:
+        lines += [f"{partial} of {len(recs)} stopped before the case's t_end = {scene['run']['t_end']:g} s and cover"
+                  f"{'s' if len(recs) == 1 else ''} the first part of the{'ir' if many else ''} realization"
+                  f"{'s' if many else ''}.", ""]
+    lines += [f"Together {'they hold' if many else 'it holds'} {waves} waves at {names[0]}"
+              + (", not the storm of a few hundred the case is for: the statistics are a first look."
+                 if waves < FEW_HUNDRED else "."), "",
+              "## Incident and reflected waves at the toe", "", "![spectra](breakwater_irregular_spectra.png)", "",
+              f"Incident Hm0 = {Hi:.4f} m ({Hi / wm['Hm0'] - 1:+.1%} of the target), reflected {Hr:.4f} m: "
+              f"reflection coefficient Kr = {Kr:.3f}" + (" (each wave's m0 of the realizations weighted by their "
+                                                         "records' lengths)" if many else "") + ".", "",
+              "| seed | from t (s) | record (s) | incident Hm0 (m) | reflected Hm0 (m) | Kr |",
+              "|---|---|---|---|---|---|"]
+    for rec in recs:
+        toe = rec["toe"]
+        lines.append(f"| {rec['seed']} | {toe['t0_s']:.1f} | {toe['length_s']:.1f} | {toe['Hm0_incident_m']:.4f} | "
+                     f"{toe['Hm0_reflected_m']:.4f} | {toe['Kr']:.3f} |")
+    lines += ["", "| seed | gauge | x (m) | from t (s) | Hm0 (m) | Tp (s) | Tm-1,0 (s) | H1/3 (m) | Hmax (m) | waves |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for rec in recs:
+        for n, g in rec["gauges"].items():
+            lines.append(f"| {rec['seed']} | {n} | {g['x_m']:.2f} | {g['t0_s']:.1f} | {g['Hm0_m']:.4f} | "
+                         f"{g['Tp_s']:.3f} | {g['Tm10_s']:.3f} | {g['H13_m']:.4f} | {g['Hmax_m']:.4f} | {g['waves']} |")
     lines += ["", "## Crown-wall pressures", "",
-              "Events: the pressure's local maxima above zero at least Tp/2 apart; p2% and p0.1% are exceeded by "
-              "2 % and 0.1 % of them. Under 1000 events p0.1% lies between the two largest (the quantile "
-              "interpolates between ranked events), so it says no more than the largest does.", "",
+              "Events: the pressure's local maxima above zero at least Tp/2 apart"
+              + (", those of every realization together" if many else "") + "; p2% and p0.1% are exceeded by 2 % "
+              "and 0.1 % of them. Under 1000 events p0.1% lies between the two largest (the quantile interpolates "
+              "between ranked events), so it says no more than the largest does.", "",
               "![crown wall and blocks](breakwater_irregular_crown_blocks.png)", "",
               "| point | z (m) | events | p2% (kPa) | p0.1% (kPa) | largest (kPa) |", "|---|---|---|---|---|---|"]
     for n in CROWN:
-        p = s["pressures"][n]
-        lines.append(f"| {n} | {p['z_m']:.2f} | {p['events']} | {p['p2_Pa'] / 1e3:.2f} | {p['p01_Pa'] / 1e3:.2f} | "
-                     f"{p['peak_Pa'] / 1e3:.2f} |")
-    crown_and_blocks(h5, s, wm["Tp"], OUT / "breakwater_irregular_crown_blocks.png")
+        e = np.concatenate([rec["crown"][n]["events_Pa"] for rec in recs])
+        q = exceedance(e)
+        lines.append(f"| {n} | {recs[0]['crown'][n]['z_m']:.2f} | {e.size} | {q['p2_Pa'] / 1e3:.2f} | "
+                     f"{q['p01_Pa'] / 1e3:.2f} | {(e.max() if e.size else math.nan) / 1e3:.2f} |")
+    crown_and_blocks(recs, OUT / "breakwater_irregular_crown_blocks.png")
     lines += ["", "## Blocks over the storm", "",
               "Each block's motion from its pose when the first waves can reach it, t_waves = "
-              "(x − x_paddle)/√(g d) (docs/output.md), beside what it had settled under gravity by then.", "",
+              "(x − x_paddle)/√(g d) (docs/output.md), beside what it had settled under gravity by then"
+              + (f"; each column gives the realizations' values in the order of their seeds "
+                 f"({', '.join(str(rec['seed']) for rec in recs)}), each from its own settled layer" if many else "")
+              + ".", "",
               "| block | t_waves (s) | settled before (mm) | largest displacement (mm) | final displacement (mm) | "
               "largest rotation (deg) | largest fluid force (N/m) |", "|---|---|---|---|---|---|---|"]
-    for n, b in s["bodies"].items():
-        lines.append(f"| {n} | {b['t_waves_s']:.1f} | {1e3 * b['settling_m']:.2f} | "
-                     f"{1e3 * b['wave_displacement_m']:.2f} | {1e3 * b['final_wave_displacement_m']:.2f} | "
-                     f"{b['wave_rotation_deg']:.2f} | "
-                     f"{b['fluid_force_N_per_m']:.1f} |")
+    for n, b in recs[0]["bodies"].items():
+        bs = [rec["bodies"][n] for rec in recs]
+        lines.append(f"| {n} | {b['t_waves_s']:.1f} | {each([1e3 * v['settling_m'] for v in bs], '.2f')} | "
+                     f"{each([1e3 * v['wave_displacement_m'] for v in bs], '.2f')} | "
+                     f"{each([1e3 * v['final_wave_displacement_m'] for v in bs], '.2f')} | "
+                     f"{each([v['wave_rotation_deg'] for v in bs], '.2f')} | "
+                     f"{each([v['fluid_force_N_per_m'] for v in bs], '.1f')} |")
     write_keeping_reading(OUT / "breakwater_irregular.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--report", help="report on an existing output instead of running")
+    ap.add_argument("--report", nargs="*", metavar="OUT.h5", help="instead of running: keep the records of these "
+                    "runs' realizations, then write the page from every record kept (none named: from those kept)")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("-o", "--output", default=str(ROOT / "breakwater_irregular.h5"))
     ap.add_argument("--from", dest="t0", type=float, help="with --report: start every window at T0 (s)")
     ap.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores); "
                     "with --report, what the run used if its file does not record it")
     args = ap.parse_args()
-    if args.report:
-        return report(args.report, args.threads, args.t0)
-    run_case(CASE, args.output, args.threads, args.set)
-    report(args.output)
+    if args.report is None:
+        run_case(CASE, args.output, args.threads, args.set)
+        args.report = [args.output]
+    for h5 in args.report:
+        keep(record(h5, args.threads, args.t0))
+    report(kept())
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@ gauges (Mansard & Funke 1980).
     s = sea_state(t, eta, t0=20.0)          # SeaState(Hm0, Tp, Tm10, H13, Hmax, waves, f, S)
     r = incident_reflected([(t, eta1), (t, eta2), (t, eta3)], [x1, x2, x3], depth, t0=20.0)
     r.Kr, r.Hm0_incident, r.Hm0_reflected
+    Hm0_i, Hm0_r, Kr = pooled([r1.Hm0_incident, r2.Hm0_incident], [r1.Hm0_reflected, r2.Hm0_reflected],
+                              [T1, T2])   # realizations of one sea (other seeds), records T1, T2 long
 
 Definitions (f in Hz, S in m²/Hz): m_n = ∫ f^n S df; Hm0 = 4 √m0; Tm-1,0 = m_-1/m0; Tp = 1/fp
 with fp the S⁵-weighted mean frequency ∫ f S⁵ df / ∫ S⁵ df (Read's Tp5, a peak estimate
@@ -147,3 +149,14 @@ def incident_reflected(series, x, depth, t0=None, t1=None, band=None, g=9.81) ->
     m_i, m_r = float(np.sum(S_i) * df), float(np.sum(S_r) * df)
     return Reflection(f=f[keep], S_incident=S_i, S_reflected=S_r, Hm0_incident=4 * np.sqrt(m_i),
                       Hm0_reflected=4 * np.sqrt(m_r), Kr=float(np.sqrt(m_r / m_i)) if m_i > 0 else float("nan"))
+
+
+def pooled(Hm0_incident, Hm0_reflected, lengths):
+    """The incident Hm0, reflected Hm0 (m) and Kr of several realizations of one sea (the
+    same spectrum, other seeds) from each one's incident and reflected Hm0 (m) over a record
+    ``lengths`` long (s): each wave's m0 is the realizations' m0 weighted by their records'
+    lengths, the estimate of one record as long as them all."""
+    T = np.asarray(lengths, float)
+    m_i = float(np.sum(T * (np.asarray(Hm0_incident, float) / 4) ** 2) / T.sum())
+    m_r = float(np.sum(T * (np.asarray(Hm0_reflected, float) / 4) ** 2) / T.sum())
+    return 4 * np.sqrt(m_i), 4 * np.sqrt(m_r), float(np.sqrt(m_r / m_i)) if m_i > 0 else float("nan")

@@ -127,6 +127,23 @@ def event_peaks(p, dt, period):
     return p[idx]
 
 
+def sea_events(t, p, t0, period):
+    """The event peaks (``event_peaks``) of the pressure series ``t``, ``p`` from ``t0`` on."""
+    late = t >= t0
+    if late.sum() < 3:
+        return np.empty(0)
+    return event_peaks(p[late], float(np.median(np.diff(t))), period)
+
+
+def exceedance(events) -> dict:
+    """p2 and p0.1 of event peaks (Pa): exceeded by 2 % and 0.1 % of the events (np.quantile,
+    which interpolates between ranked events, so under 1000 events p0.1 lies between the
+    two largest)."""
+    if not len(events):
+        return {"p2_Pa": math.nan, "p01_Pa": math.nan}
+    return {"p2_Pa": float(np.quantile(events, 0.98)), "p01_Pa": float(np.quantile(events, 0.999))}
+
+
 def per_wave_impulses(t, p, period, t0):
     """∫ p dt over each whole period from ``t0`` (``wave_windows``), trapezoid rule."""
     return np.array([np.trapezoid(p[w], t[w]) for w in wave_windows(t, period, t0)])
@@ -159,10 +176,8 @@ def _pressure(g, windows, filter_s, sea):
            "median_wave_impulse_Pa_s": float(np.median(impulses)) if impulses.size else math.nan,
            "waves": int(peaks.size)}
     if sea:
-        events = event_peaks(p[late], dt, windows.period) if late.sum() > 2 else np.empty(0)
-        out.update(events=int(events.size),
-                   p2_Pa=float(np.quantile(events, 0.98)) if events.size else math.nan,
-                   p01_Pa=float(np.quantile(events, 0.999)) if events.size else math.nan)
+        events = sea_events(t, p, t0, windows.period)
+        out.update(events=int(events.size), **exceedance(events))
     return out
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from coupling.scene import SceneError, validate
-from coupling.spectra import incident_reflected, sea_state
+from coupling.spectra import incident_reflected, pooled, sea_state
 from fluid.sea import Sea, spectrum
 
 HM0, TP, DEPTH = 0.10, 1.2, 0.4
@@ -82,6 +82,23 @@ def test_mansard_funke_recovers_the_reflection_coefficient(gauges, amplitudes):
     assert r.Kr == pytest.approx(0.4, rel=0.02)
     assert r.Hm0_incident == pytest.approx(4 * math.sqrt(np.sum(0.5 * sea.a ** 2)), rel=0.02)
 
+
+
+def test_realizations_pooled_recover_the_reflection_coefficient():
+    """Two realizations (seeds 3 and 4) of the sea with Kr = 0.4, records of 5/6 of the repeat
+    period and of the whole of it, pooled (each wave's m0 weighted by the records' lengths):
+    Kr and the reflected Hm0 within 2 % of 0.4 of the incident, the incident Hm0 within 2 %
+    of the components' (the tolerances of one record of the whole repeat period)."""
+    parts = []
+    for seed, length in ((3, 100.0), (4, 120.0)):
+        sea = Sea(Hm0=HM0, Tp=TP, depth=DEPTH, duration=120.0, seed=seed)
+        t = np.arange(0.0, length, 0.02)
+        gauges = (3.0, 3.25, 3.6)
+        parts.append(incident_reflected([(t, synthetic(sea, x, 0.4, t, seed + 10)) for x in gauges], gauges, DEPTH))
+    Hi, Hr, Kr = pooled([r.Hm0_incident for r in parts], [r.Hm0_reflected for r in parts], [100.0, 120.0])
+    assert Kr == pytest.approx(0.4, rel=0.02)
+    assert Hi == pytest.approx(4 * math.sqrt(np.sum(0.5 * sea.a ** 2)), rel=0.02)
+    assert Hr == pytest.approx(0.4 * Hi, rel=0.02)
 
 BASE = {"run": {"t_end": 10.0}, "wavemaker": {"spectrum": "jonswap", "Hm0": 0.1, "Tp": 1.2, "depth": 0.4, "x0": 0.0}}
 
