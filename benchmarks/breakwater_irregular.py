@@ -119,8 +119,26 @@ def record(h5, threads=0, t0=None):
             "crown": crown, "bodies": bodies}
 
 
+def unlike(rec, other):
+    """The scene keys in which two records differ, but for the seed that makes them realizations."""
+    return [k for k in differences(tomllib.loads(rec["scene"]), tomllib.loads(other["scene"])) if k != "wavemaker.seed"]
+
+
+def records():
+    """The records kept, in the order of their seeds: [(path, record), ...]."""
+    paths = sorted(RECORDS.glob("seed*.json"), key=lambda q: int(q.stem[4:]))
+    return [(q, json.loads(q.read_text())) for q in paths]
+
+
 def keep(rec):
-    """Write ``rec`` as RECORDS/seedN.json (replacing that seed's record)."""
+    """Write ``rec`` as RECORDS/seedN.json, replacing that seed's record; refused (exit,
+    nothing written) where the records kept of other seeds are of another scene."""
+    for q, other in records():
+        differ = unlike(rec, other)
+        if differ and other["seed"] != rec["seed"]:
+            sys.exit(f"breakwater_irregular: the run's scene differs from that of {q} in {', '.join(differ)}, not only "
+                     "in wavemaker.seed: it is not a realization of the records' sea (nothing written; move the "
+                     f"records in {RECORDS} aside to start another sea)")
     RECORDS.mkdir(parents=True, exist_ok=True)
     (RECORDS / f"seed{rec['seed']}.json").write_text(json.dumps(rec, separators=(",", ":")) + "\n")
 
@@ -128,17 +146,16 @@ def keep(rec):
 def kept():
     """The records kept, checked to be realizations of one sea: the same scene but for
     ``wavemaker.seed``. Exits naming the record and the keys that differ."""
-    paths = sorted(RECORDS.glob("seed*.json"), key=lambda q: int(q.stem[4:]))
-    if not paths:
+    found = records()
+    if not found:
         sys.exit(f"breakwater_irregular: no records in {RECORDS}: report on a run first (--report OUT.h5)")
-    recs = [json.loads(q.read_text()) for q in paths]
-    first = tomllib.loads(recs[0]["scene"])
-    for q, rec in zip(paths[1:], recs[1:]):
-        differ = [k for k in differences(first, tomllib.loads(rec["scene"])) if k != "wavemaker.seed"]
+    (first, rec0), *rest = found
+    for q, rec in rest:
+        differ = unlike(rec0, rec)
         if differ:
-            sys.exit(f"breakwater_irregular: {q} is not a realization of the sea of {paths[0]}: their scenes differ "
-                     f"in {', '.join(differ)}, not only in wavemaker.seed; delete the records of the other sea")
-    return recs
+            sys.exit(f"breakwater_irregular: {q} is not a realization of the sea of {first}: their scenes differ "
+                     f"in {', '.join(differ)}, not only in wavemaker.seed")
+    return [rec for _, rec in found]
 
 
 def crown_and_blocks(recs, path):
