@@ -44,6 +44,7 @@ from breakwater import run_case  # noqa: E402  (benchmarks/breakwater.py)
 from machine import threads_used  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
+from coupling.scene import flat_scene  # noqa: E402
 from coupling.spectra import incident_reflected, pooled  # noqa: E402
 from coupling.summary import displacement_from, exceedance, sea_events, summarize  # noqa: E402
 from fluid.sea import spectrum  # noqa: E402
@@ -57,24 +58,12 @@ TRACE_BIN = 0.1       # s: a record keeps each block's largest displacement in b
 FEW_HUNDRED = 200    # waves: the case is for a storm of a few hundred; under this the page calls itself a first look
 
 
-def differences(a, b, prefix=""):
-    """The dotted keys (section.key) whose values differ between two scene dicts."""
-    out = []
-    for k in sorted(set(a) | set(b)):
-        x, y = a.get(k), b.get(k)
-        if isinstance(x, dict) and isinstance(y, dict):
-            out += differences(x, y, f"{prefix}{k}.")
-        elif x != y:
-            out.append(f"{prefix}{k}")
-    return out
-
-
 def rounded(values, digits=5):
     """A list of ``values`` to ``digits`` significant digits, for a record's JSON."""
     return [float(f"{v:.{digits}g}") for v in np.asarray(values, float).ravel()]
 
 
-def trace(t, x, z, t_waves, bin_s=0.1):
+def trace(t, x, z, t_waves, bin_s):
     """A block's displacement from its pose at ``t_waves`` as the largest in each ``bin_s``
     (s) from there, the peaks kept for a record's figure: (the first bin's start, maxima)."""
     k, d = displacement_from(t, x, z, t_waves)
@@ -121,7 +110,8 @@ def record(h5, threads=0, t0=None):
 
 def unlike(rec, other):
     """The scene keys in which two records differ, but for the seed that makes them realizations."""
-    return [k for k in differences(tomllib.loads(rec["scene"]), tomllib.loads(other["scene"])) if k != "wavemaker.seed"]
+    a, b = flat_scene(tomllib.loads(rec["scene"])), flat_scene(tomllib.loads(other["scene"]))
+    return [k for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k) and k != "wavemaker.seed"]
 
 
 def records():

@@ -20,7 +20,7 @@ import h5py
 import numpy as np
 
 from . import __version__
-from .scene import SceneError, to_toml, validate
+from .scene import SceneError, flat_scene, to_toml, validate
 
 FORMAT = 1
 EVERY = 600.0
@@ -138,21 +138,12 @@ def load(out_path, scene=None):
                          "it was changed after the checkpoint")
     stored = validate(tomllib.loads(saved["scene"]), str(out_path))
     if scene is not None and to_toml(scene) != saved["scene"]:
-        old, new = _flat(stored), _flat(scene)
+        old, new = flat_scene(stored), flat_scene(scene)
         show = lambda d, k: repr(d[k]) if k in d else "(absent)"  # noqa: E731
         diff = [f"{k}: {show(old, k)} -> {show(new, k)}" for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]
         raise SceneError(f"the scene differs from the one that wrote {out_path}: {'; '.join(diff[:5])}; a resumed "
                          "run continues the same computation (run the changed scene afresh with another -o)")
     return stored, saved
-
-
-def _flat(value, key=""):
-    """A resolved scene as {dotted key: value}, arrays of tables numbered: body[1].x."""
-    if isinstance(value, dict):
-        return {k2: v2 for k, v in value.items() for k2, v2 in _flat(v, f"{key}.{k}" if key else k).items()}
-    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-        return {k2: v2 for i, v in enumerate(value) for k2, v2 in _flat(v, f"{key}[{i + 1}]").items()}
-    return {key: value}
 
 
 def restore(sim, saved) -> None:

@@ -184,6 +184,15 @@ def _toml_value(v):
     return "[" + ", ".join(_toml_value(x) for x in v) + "]"
 
 
+def flat_scene(value, key=""):
+    """A resolved scene as {dotted key: value}, arrays of tables numbered: body[1].x."""
+    if isinstance(value, dict):
+        return {k2: v2 for k, v in value.items() for k2, v2 in flat_scene(v, f"{key}.{k}" if key else k).items()}
+    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+        return {k2: v2 for i, v in enumerate(value) for k2, v2 in flat_scene(v, f"{key}[{i + 1}]").items()}
+    return {key: value}
+
+
 def to_toml(scene: dict) -> str:
     """The resolved scene as TOML text (stored in the output; it loads back to the same scene)."""
     lines = []
