@@ -11,7 +11,8 @@ with figures of the spectra, of the crown-wall events' exceedance and of the blo
     python benchmarks/breakwater_irregular.py --report             # the page from the records kept
 
 Each run reported is reduced to a record of its realization of the sea (its seed), kept in
-benchmarks/results/breakwater_irregular/seedN.json: the run, the gauges' sea states, the toe's
+benchmarks/results/breakwater_irregular/seedN.json: the run and the code that ran it (the output's
+``code``), the gauges' sea states, the toe's
 incident and reflected spectra, the crown-wall points' event peaks and each block's motion.
 The page pools every record kept: runs that differ only in the wavemaker's seed are
 realizations of one sea state, whose waves count together (each wave's m0 weighted by the
@@ -44,7 +45,7 @@ from breakwater import run_case  # noqa: E402  (benchmarks/breakwater.py)
 from machine import threads_used  # noqa: E402
 from results_file import write_keeping_reading  # noqa: E402
 from coupling.assemble import sea_of  # noqa: E402
-from coupling.scene import flat_scene  # noqa: E402
+from coupling.scene import scene_differences  # noqa: E402
 from coupling.spectra import incident_reflected, pooled  # noqa: E402
 from coupling.summary import displacement_from, exceedance, sea_events, summarize  # noqa: E402
 from fluid.sea import spectrum  # noqa: E402
@@ -79,6 +80,7 @@ def record(h5, threads=0, t0=None):
     s = summarize(h5, t0)
     with h5py.File(h5) as f:
         text = str(f.attrs["scene"])
+        code = str(f.attrs["code"]) if "code" in f.attrs else None     # files from before it was stored
         scene = tomllib.loads(text)
         wm = scene["wavemaker"]
         toe = s["arrays"]["toe"]
@@ -98,7 +100,7 @@ def record(h5, threads=0, t0=None):
             bodies[n] = dict(b, trace_from_s=t_first, trace_bin_s=TRACE_BIN, trace_largest_m=rounded(d, 3))
     width = max(1, r.f.size // 60)
     smooth = np.ones(width) / width
-    return {"seed": wm.get("seed", 0), "scene": text, "date": str(datetime.date.today()),
+    return {"seed": wm.get("seed", 0), "scene": text, "code": code, "date": str(datetime.date.today()),
             "machine": f"{platform.node()} ({os.cpu_count()} cores)", "threads": threads_used([h5], threads),
             "run": s["run"], "gauges": s["gauges"],
             "toe": {"gauges": toe["gauges"], "t0_s": toe["t0_s"], "length_s": s["run"]["t_s"] - toe["t0_s"],
@@ -110,8 +112,8 @@ def record(h5, threads=0, t0=None):
 
 def unlike(rec, other):
     """The scene keys in which two records differ, but for the seed that makes them realizations."""
-    a, b = flat_scene(tomllib.loads(rec["scene"])), flat_scene(tomllib.loads(other["scene"]))
-    return [k for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k) and k != "wavemaker.seed"]
+    return [k for k in scene_differences(tomllib.loads(rec["scene"]), tomllib.loads(other["scene"]))
+            if k != "wavemaker.seed"]
 
 
 def records():
@@ -230,7 +232,8 @@ def report(recs):
              "|---|---|---|---|---|---|---|"]
     for rec in recs:
         r = rec["run"]
-        lines.append(f"| {rec['seed']} | {rec['date']}, {rec['machine']} | {r['t_s']:.1f} | {r['steps']} | "
+        code = f", code {rec['code']}" if rec.get("code") else ""
+        lines.append(f"| {rec['seed']} | {rec['date']}, {rec['machine']}{code} | {r['t_s']:.1f} | {r['steps']} | "
                      f"{r['wall_s'] / 60:.1f} | {rec['threads']} | {rec['gauges'][names[0]]['waves']} |")
     lines.append("")
     partial = sum(rec["run"]["t_s"] < scene["run"]["t_end"] - 1e-6 for rec in recs)

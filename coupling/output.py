@@ -22,7 +22,8 @@ class Output:
     """The run's HDF5 file: a new one, or with ``lengths`` (``lengths()`` at a checkpoint)
     the existing one reopened and cut back to them, to append to."""
 
-    def __init__(self, path, scene_toml: str, version: str, probes, bodies=(), coupled=False, lengths=None):
+    def __init__(self, path, scene_toml: str, version: str, code: str, probes, bodies=(), coupled=False,
+                 lengths=None):
         self.path = Path(path)
         self.series = {f"probes/{p.name}/{k}": [] for p in probes for k in ("t", "value")}
         self.series.update({f"run/{name}": [] for name in ("step", "t", "dt", "wall_s")})
@@ -32,14 +33,15 @@ class Output:
         if self.bodies:
             self.series.update({f"run/{name}": [] for name in DEM_TOTALS})
         if lengths is None:
-            self._create(scene_toml, version, probes)
+            self._create(scene_toml, version, code, probes)
         else:
             self._reopen(lengths)
 
-    def _create(self, scene_toml, version, probes):
+    def _create(self, scene_toml, version, code, probes):
         self.file = h5py.File(self.path, "w")
         self.file.attrs["scene"] = scene_toml
         self.file.attrs["version"] = version
+        self.file.attrs["code"] = code
         self.file.attrs["status"] = "running"
         self.frames = self.file.create_group("frames")
         self.frame_times = []

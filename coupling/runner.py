@@ -203,7 +203,7 @@ class _Interrupt:
 def _loop(sim, scene, out_path, progress, every, saved, observe):
     t_end, o = scene["run"]["t_end"], scene["output"]
     frame_dt = o["dt"] or t_end / 20
-    out = Output(out_path, to_toml(scene), __version__, sim.probes, sim.body_names,
+    out = Output(out_path, to_toml(scene), __version__, checkpoint.CODE, sim.probes, sim.body_names,
                  coupled=sim.coupler is not None, lengths=saved and saved["output"])
     if sim.fluid is not None:                  # a DEM-only run loads no numba
         import numba

@@ -193,6 +193,12 @@ def flat_scene(value, key=""):
     return {key: value}
 
 
+def scene_differences(a, b) -> list:
+    """The dotted keys (``flat_scene``) in which two resolved scenes differ, sorted."""
+    fa, fb = flat_scene(a), flat_scene(b)
+    return [k for k in sorted(set(fa) | set(fb)) if fa.get(k) != fb.get(k)]
+
+
 def to_toml(scene: dict) -> str:
     """The resolved scene as TOML text (stored in the output; it loads back to the same scene)."""
     lines = []

@@ -7,6 +7,7 @@ import h5py
 import numpy as np
 import pytest
 
+from coupling import checkpoint
 from coupling.cli import main
 from coupling.scene import load_scene, validate
 
@@ -16,6 +17,7 @@ def test_output_follows_the_contract(tmp_path, tiny_tank):
     assert main(["run", str(tiny_tank), "-o", str(out), "-q", "--set", "run.t_end=0.06"]) == 0
     with h5py.File(out) as f:
         assert f.attrs["status"] == "complete" and f.attrs["version"]
+        assert f.attrs["code"] == checkpoint.CODE            # the sources that wrote it
         scene = f.attrs["scene"]
         import tomllib
         assert validate(tomllib.loads(scene))["run"]["t_end"] == 0.06    # the resolved scene loads back
