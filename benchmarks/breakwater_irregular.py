@@ -110,10 +110,17 @@ def record(h5, threads=0, t0=None):
             "crown": crown, "bodies": bodies}
 
 
-def unlike(rec, other):
-    """The scene keys in which two records differ, but for the seed that makes them realizations."""
-    return [k for k in scene_differences(tomllib.loads(rec["scene"]), tomllib.loads(other["scene"]))
-            if k != "wavemaker.seed"]
+def foreign(rec, found):
+    """The first of ``found`` ([(path, record), ...]) of another seed than ``rec`` whose scene
+    differs from ``rec``'s other than in ``wavemaker.seed``: (path, the keys that differ), or
+    None where all are realizations of ``rec``'s sea."""
+    for q, other in found:
+        if other["seed"] != rec["seed"]:
+            differ = [k for k in scene_differences(tomllib.loads(rec["scene"]), tomllib.loads(other["scene"]))
+                      if k != "wavemaker.seed"]
+            if differ:
+                return q, differ
+    return None
 
 
 def records():
@@ -125,12 +132,12 @@ def records():
 def keep(rec):
     """Write ``rec`` as RECORDS/seedN.json, replacing that seed's record; refused (exit,
     nothing written) where the records kept of other seeds are of another scene."""
-    for q, other in records():
-        differ = unlike(rec, other)
-        if differ and other["seed"] != rec["seed"]:
-            sys.exit(f"breakwater_irregular: the run's scene differs from that of {q} in {', '.join(differ)}, not only "
-                     "in wavemaker.seed: it is not a realization of the records' sea (nothing written; move the "
-                     f"records in {RECORDS} aside to start another sea)")
+    bad = foreign(rec, records())
+    if bad:
+        q, differ = bad
+        sys.exit(f"breakwater_irregular: the run's scene differs from that of {q} in {', '.join(differ)}, not only "
+                 "in wavemaker.seed: it is not a realization of the records' sea (nothing written; move the "
+                 f"records in {RECORDS} aside to start another sea)")
     RECORDS.mkdir(parents=True, exist_ok=True)
     (RECORDS / f"seed{rec['seed']}.json").write_text(json.dumps(rec, separators=(",", ":")) + "\n")
 
@@ -142,11 +149,11 @@ def kept():
     if not found:
         sys.exit(f"breakwater_irregular: no records in {RECORDS}: report on a run first (--report OUT.h5)")
     (first, rec0), *rest = found
-    for q, rec in rest:
-        differ = unlike(rec0, rec)
-        if differ:
-            sys.exit(f"breakwater_irregular: {q} is not a realization of the sea of {first}: their scenes differ "
-                     f"in {', '.join(differ)}, not only in wavemaker.seed")
+    bad = foreign(rec0, rest)
+    if bad:
+        q, differ = bad
+        sys.exit(f"breakwater_irregular: {q} is not a realization of the sea of {first}: their scenes differ "
+                 f"in {', '.join(differ)}, not only in wavemaker.seed")
     return [rec for _, rec in found]
 
 

@@ -20,7 +20,7 @@ import h5py
 import numpy as np
 
 from . import __version__
-from .scene import SceneError, flat_scene, scene_differences, to_toml, validate
+from .scene import SceneError, scene_differences, to_toml, validate
 
 FORMAT = 1
 EVERY = 600.0
@@ -138,9 +138,8 @@ def load(out_path, scene=None):
                          "it was changed after the checkpoint")
     stored = validate(tomllib.loads(saved["scene"]), str(out_path))
     if scene is not None and to_toml(scene) != saved["scene"]:
-        old, new = flat_scene(stored), flat_scene(scene)
-        show = lambda d, k: repr(d[k]) if k in d else "(absent)"  # noqa: E731
-        diff = [f"{k}: {show(old, k)} -> {show(new, k)}" for k in scene_differences(stored, scene)]
+        show = lambda v: "(absent)" if v is None else repr(v)  # noqa: E731
+        diff = [f"{k}: {show(old)} -> {show(new)}" for k, (old, new) in scene_differences(stored, scene).items()]
         raise SceneError(f"the scene differs from the one that wrote {out_path}: {'; '.join(diff[:5])}; a resumed "
                          "run continues the same computation (run the changed scene afresh with another -o)")
     return stored, saved

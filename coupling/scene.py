@@ -193,10 +193,11 @@ def flat_scene(value, key=""):
     return {key: value}
 
 
-def scene_differences(a, b) -> list:
-    """The dotted keys (``flat_scene``) in which two resolved scenes differ, sorted."""
+def scene_differences(a, b) -> dict:
+    """Where two resolved scenes differ: {dotted key (``flat_scene``): (value in a, value in
+    b)}, sorted by key; None where a scene lacks the key (TOML has no null)."""
     fa, fb = flat_scene(a), flat_scene(b)
-    return [k for k in sorted(set(fa) | set(fb)) if fa.get(k) != fb.get(k)]
+    return {k: (fa.get(k), fb.get(k)) for k in sorted(set(fa) | set(fb)) if fa.get(k) != fb.get(k)}
 
 
 def to_toml(scene: dict) -> str:
